@@ -1,0 +1,6 @@
+"""One module per ``flightlife`` subcommand.
+
+Each module defines ``HELP`` (one line), ``add_arguments(parser)`` and
+``run(args) -> int``. ``cases.cli.COMMANDS`` lists them; modules are imported
+only when their command runs, so ``flightlife wear`` never loads gmsh or VTK.
+"""

@@ -1,0 +1,194 @@
+"""Load and validate a case: a TOML file plus ``--set key=value`` overrides.
+
+Every problem is a :class:`~cases.errors.CaseError` with one line naming the
+key, its value and the allowed range. Nothing here knows any physics beyond
+the consistency of the inputs.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Iterable, Mapping
+
+from .errors import CaseError, out_of_range
+from .schema import DUTY_KEYS, KEYS, REQUIRED, SECTIONS, Key
+
+
+@dataclass(frozen=True)
+class DutyPoint:
+    """One operating point of a duty schedule and its share of the time."""
+
+    speed_rpm: float
+    fill: float
+    share: float
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated case: flat dotted keys to values, plus the duty schedule.
+
+    ``duty`` always has at least one point: without a ``[[duty]]`` table it is
+    the rated operating point with share 1.
+    """
+
+    values: Mapping[str, Any]
+    duty: tuple[DutyPoint, ...]
+    source: str = ""
+    explicit_duty: bool = field(default=False)
+
+    def __getitem__(self, key: str) -> Any:
+        return self.values[key]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Nested plain dict (for JSON summaries and re-writing as TOML)."""
+        out: dict[str, Any] = {}
+        for name, v in self.values.items():
+            sec, key = name.split(".", 1)
+            if v is not None:
+                out.setdefault(sec, {})[key] = v
+        if self.explicit_duty:
+            out["duty"] = [vars(d).copy() for d in self.duty]
+        return out
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> "Case":
+        """A new validated case with some dotted keys replaced."""
+        nested = self.to_dict()
+        for k, v in overrides.items():
+            _set_dotted(nested, k, v)
+        return validate(nested, source=self.source)
+
+
+def _set_dotted(nested: dict, key: str, value: Any) -> None:
+    if "." not in key:
+        raise CaseError(f"{key} = {value!r}: allowed keys are section.name, e.g. operation.speed_rpm")
+    sec, name = key.split(".", 1)
+    if key not in KEYS:
+        raise CaseError(f"{key} = {value!r}: unknown key; allowed keys: {', '.join(sorted(KEYS))}")
+    nested.setdefault(sec, {})[name] = value
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``"operation.speed_rpm=200"`` -> ``("operation.speed_rpm", 200)``.
+
+    The value is read as a TOML value; a bare word (``left``) is a string.
+    """
+    if "=" not in text:
+        raise CaseError(f"--set {text!r}: allowed form is key=value, e.g. --set operation.speed_rpm=200")
+    key, raw = (s.strip() for s in text.split("=", 1))
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    if isinstance(value, str) and raw.lower() in {"nan", "inf", "+inf", "-inf"}:
+        value = float(raw)
+    return key, value
+
+
+def _check_value(key: Key, label: str, value: Any) -> Any:
+    if key.kind is bool:
+        if not isinstance(value, bool):
+            raise out_of_range(label, value, key.allowed())
+        return value
+    if key.kind is str:
+        if not isinstance(value, str) or (key.choices and value not in key.choices):
+            raise out_of_range(label, value, key.allowed())
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise out_of_range(label, value, f"a number in {key.allowed()}")
+    v = float(value) if key.kind is float else value
+    if key.kind is int and not isinstance(value, int):
+        raise out_of_range(label, value, f"a whole number in {key.allowed()}")
+    if not key.in_range(float(v)):
+        hint = ""
+        if key.hi is not None and math.isfinite(v) and v > key.hi and label.endswith("_m"):
+            hint = "a length in metres; was it given in mm?"
+        elif key.hi is not None and math.isfinite(v) and v > key.hi and label.endswith("_pa"):
+            hint = "a stress or hardness in Pa"
+        raise out_of_range(label, value, key.allowed(), hint)
+    return v
+
+
+def validate(nested: Mapping[str, Any], source: str = "") -> Case:
+    """Validate a nested dict as read from TOML; return a :class:`Case`."""
+    values: dict[str, Any] = {}
+    for sec, body in nested.items():
+        if sec == "duty":
+            continue
+        if sec not in SECTIONS:
+            raise CaseError(f"[{sec}]: unknown section; allowed sections: {', '.join(SECTIONS)}, duty")
+        if not isinstance(body, Mapping):
+            raise CaseError(f"{sec} = {body!r}: allowed a table [{sec}]")
+        for name, v in body.items():
+            full = f"{sec}.{name}"
+            if full not in KEYS:
+                known = sorted(k for k in KEYS if k.startswith(sec + "."))
+                raise CaseError(f"{full} = {v!r}: unknown key; allowed in [{sec}]: {', '.join(known)}")
+            values[full] = _check_value(KEYS[full], full, v)
+    for full, key in KEYS.items():
+        if full not in values:
+            if key.default is REQUIRED and not key.optional:
+                raise CaseError(f"{full}: missing; allowed {key.allowed()}" + (f" ({key.doc})" if key.doc else ""))
+            values[full] = None if key.default is REQUIRED else key.default
+
+    _check_consistency(values)
+    duty, explicit = _duty(nested.get("duty"), values)
+    return Case(values=MappingProxyType(values), duty=duty, source=source, explicit_duty=explicit)
+
+
+def _check_consistency(v: dict[str, Any]) -> None:
+    ri, ra = v["flight.inner_radius_m"], v["flight.outer_radius_m"]
+    if ri >= ra:
+        raise CaseError(
+            f"flight.inner_radius_m = {ri!r}: allowed below flight.outer_radius_m = {ra!r}")
+    t, pitch = v["flight.thickness_m"], v["flight.pitch_m"]
+    if pitch > 0 and t >= pitch:
+        raise CaseError(
+            f"flight.thickness_m = {t!r}: allowed below flight.pitch_m = {pitch!r} (turns would overlap)")
+    if t >= ra - ri:
+        raise CaseError(
+            f"flight.thickness_m = {t!r}: allowed below the flight width r_a - r_i = {ra - ri:g} m")
+    if v["hardfacing.enabled"] and v["hardfacing.thickness_m"] >= t:
+        raise CaseError(
+            f"hardfacing.thickness_m = {v['hardfacing.thickness_m']!r}: allowed below flight.thickness_m = {t!r}")
+
+
+def _duty(raw: Any, values: dict[str, Any]) -> tuple[tuple[DutyPoint, ...], bool]:
+    if raw is None:
+        return (DutyPoint(values["operation.speed_rpm"], values["operation.fill"], 1.0),), False
+    if not isinstance(raw, list) or not raw or not all(isinstance(d, Mapping) for d in raw):
+        raise CaseError(f"duty = {raw!r}: allowed a non-empty array of tables [[duty]] with speed_rpm, fill, share")
+    points = []
+    for i, entry in enumerate(raw):
+        got = {}
+        for name, v in entry.items():
+            label = f"duty[{i}].{name}"
+            if name not in DUTY_KEYS:
+                raise CaseError(f"{label} = {v!r}: unknown key; allowed: {', '.join(DUTY_KEYS)}")
+            got[name] = _check_value(DUTY_KEYS[name], label, v)
+        for name, key in DUTY_KEYS.items():
+            if name not in got:
+                raise CaseError(f"duty[{i}].{name}: missing; allowed {key.allowed()}")
+        points.append(DutyPoint(**got))
+    total = sum(p.share for p in points)
+    if abs(total - 1.0) > 1e-6:
+        raise CaseError(f"duty.share (sum) = {total:g}: allowed 1 (the shares of time must add up to 1)")
+    return tuple(points), True
+
+
+def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
+    """Read a case file, apply ``key=value`` overrides, validate."""
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError(f"case file = {str(p)!r}: allowed an existing .toml file")
+    try:
+        nested = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"case file = {str(p)!r}: not valid TOML ({exc})") from None
+    for text in overrides:
+        key, value = parse_override(text)
+        _set_dotted(nested, key, value)
+    return validate(nested, source=str(p))

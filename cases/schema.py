@@ -1,0 +1,124 @@
+"""The case-file schema: every key, its unit, type, default and allowed range.
+
+A case is a TOML file of tables (``[flight]``, ``[operation]`` ...). Keys carry
+their unit in the name (``pitch_m``, ``speed_rpm``, ``hardness_pa``). Ranges are
+wide enough for any real vertical screw conveyor and narrow enough to catch a
+value given in the wrong unit (a thickness of 8 "m" was meant as 8 mm).
+
+``REQUIRED`` keys have no default. Dimensionless keys carry no unit suffix
+(``operation.fill``, ``wear.coefficient``).
+
+Each section belongs to one concern; add keys to your own section only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+REQUIRED = object()
+
+
+@dataclass(frozen=True)
+class Key:
+    """One case key: ``section.name``, its type and allowed values."""
+
+    name: str
+    kind: type  # float, int, bool or str
+    default: Any = REQUIRED
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False  # True: lo itself is not allowed
+    hi_open: bool = False
+    choices: tuple[str, ...] = ()
+    optional: bool = False  # True: may be absent (None) with no default
+    doc: str = ""
+
+    def allowed(self) -> str:
+        """Human-readable allowed range, e.g. ``(0, 0.05]``."""
+        if self.kind is bool:
+            return "true or false"
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        lo = "-inf" if self.lo is None else f"{self.lo:g}"
+        hi = "inf" if self.hi is None else f"{self.hi:g}"
+        return f"{'(' if self.lo_open or self.lo is None else '['}{lo}, {hi}{')' if self.hi_open or self.hi is None else ']'}"
+
+    def in_range(self, v: float) -> bool:
+        if not math.isfinite(v):
+            return False
+        if self.lo is not None and (v < self.lo or (self.lo_open and v == self.lo)):
+            return False
+        if self.hi is not None and (v > self.hi or (self.hi_open and v == self.hi)):
+            return False
+        return True
+
+
+def _k(name: str, kind: type, default: Any = REQUIRED, **kw) -> Key:
+    return Key(name=name, kind=kind, default=default, **kw)
+
+
+#: Every key of a case, by dotted name. Sources of the defaults are in
+#: ``cases/lx200.toml`` next to each value.
+KEYS: dict[str, Key] = {
+    k.name: k
+    for k in (
+        # ---- flight geometry --------------------------------------------------
+        _k("flight.inner_radius_m", float, lo=0.0, hi=2.0, lo_open=True,
+           doc="shaft radius r_i (the weld)"),
+        _k("flight.outer_radius_m", float, lo=0.0, hi=2.0, lo_open=True,
+           doc="flight outer radius r_a"),
+        _k("flight.pitch_m", float, lo=0.0, hi=5.0,
+           doc="pitch H; 0 is allowed only for the flat-annulus verification"),
+        _k("flight.thickness_m", float, lo=0.0, hi=0.05, lo_open=True,
+           doc="nominal axial plate thickness of the new flight"),
+        _k("flight.handedness", str, "right", choices=("right", "left")),
+        _k("flight.length_m", float, 3.0, lo=0.0, hi=100.0, lo_open=True,
+           doc="length of the vertical screw"),
+        # ---- flight material --------------------------------------------------
+        _k("material.youngs_modulus_pa", float, 2.06e11, lo=1e9, hi=1e12),
+        _k("material.poisson_ratio", float, 0.3, lo=0.0, hi=0.5, hi_open=True),
+        _k("material.density_kg_per_m3", float, 7800.0, lo=500.0, hi=25000.0),
+        _k("material.yield_strength_pa", float, 235e6, lo=1e6, hi=5e9),
+        # ---- operating point (rated) -----------------------------------------
+        _k("operation.speed_rpm", float, lo=0.0, hi=3000.0),
+        _k("operation.fill", float, lo=0.0, hi=1.0, lo_open=True),
+        # ---- bulk material -----------------------------------------------------
+        _k("bulk.density_kg_per_m3", float, 1500.0, lo=10.0, hi=10000.0),
+        _k("bulk.particle_diameter_m", float, 0.016, lo=0.0, hi=0.5, lo_open=True),
+        _k("bulk.flight_friction_angle_deg", float, 21.77, lo=0.0, hi=80.0, lo_open=True,
+           doc="friction angle beta between bulk and flight (mu_p = tan beta, Eq. 4)"),
+        _k("bulk.shell_friction", float, 0.4, lo=0.0, hi=3.0, lo_open=True,
+           doc="mu_g, bulk on the conveyor shell"),
+        _k("bulk.internal_friction", float, 0.6, lo=0.0, hi=3.0,
+           doc="mu_s, sliding friction between particles (Eq. 9)"),
+        # ---- wear (Archard, Eqs. 1-2) -----------------------------------------
+        _k("wear.coefficient", float, 3.685e-4, lo=0.0, hi=1.0, lo_open=True,
+           doc="dimensionless Archard coefficient K"),
+        _k("wear.hardness_pa", float, 2.33e9, lo=5e7, hi=5e10,
+           doc="Vickers hardness H_v of the flight's base metal, in Pa"),
+        # ---- hardfacing layer on the carrying face -----------------------------
+        _k("hardfacing.enabled", bool, False),
+        _k("hardfacing.thickness_m", float, 0.003, lo=0.0, hi=0.05, lo_open=True),
+        _k("hardfacing.hardness_pa", float, 6.9e9, lo=5e7, hi=5e10),
+        # ---- model choices -------------------------------------------------------
+        _k("model.helix_angle", str, "local", choices=("local", "constant"),
+           doc="local: atan(H / 2 pi r); constant: the paper's fixed alpha"),
+        _k("model.helix_angle_deg", float, 13.4, lo=0.0, hi=89.0, lo_open=True,
+           doc="used when model.helix_angle = 'constant' (Table 2)"),
+    )
+}
+
+#: Keys of each entry of the optional ``[[duty]]`` array (a duty schedule).
+DUTY_KEYS: dict[str, Key] = {
+    k.name: k
+    for k in (
+        _k("speed_rpm", float, lo=0.0, hi=3000.0),
+        _k("fill", float, lo=0.0, hi=1.0, lo_open=True),
+        _k("share", float, lo=0.0, hi=1.0, lo_open=True,
+           doc="fraction of operating time; the shares sum to 1"),
+    )
+}
+
+SECTIONS: tuple[str, ...] = tuple(sorted({name.split(".")[0] for name in KEYS}))

@@ -1,0 +1,1 @@
+"""Linear elasticity with scikit-fem on a given flight mesh and given loads."""

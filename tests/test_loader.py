@@ -1,0 +1,32 @@
+"""Case loading: the bundled case validates and round-trips."""
+
+from pathlib import Path
+
+import pytest
+
+from cases import load_case
+from cases.errors import CaseError
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+
+
+def test_lx200_loads_with_paper_values():
+    case = load_case(CASES / "lx200.toml")
+    # Table 2 and Table 4 of the paper
+    assert case["flight.inner_radius_m"] == 0.020
+    assert case["flight.outer_radius_m"] == 0.100
+    assert case["wear.coefficient"] == pytest.approx(3.685e-4)
+    assert case["bulk.flight_friction_angle_deg"] == pytest.approx(21.77)
+    assert len(case.duty) == 1 and case.duty[0].share == 1.0
+
+
+def test_override_round_trip():
+    case = load_case(CASES / "lx200.toml", ["operation.speed_rpm=200"])
+    assert case["operation.speed_rpm"] == 200.0
+    again = case.with_overrides({"operation.fill": 0.4})
+    assert again["operation.fill"] == 0.4 and again["operation.speed_rpm"] == 200.0
+
+
+def test_thickness_in_mm_is_caught_with_unit_hint():
+    with pytest.raises(CaseError, match=r"flight.thickness_m = 8.*mm"):
+        load_case(CASES / "lx200.toml", ["flight.thickness_m=8"])
