@@ -1,0 +1,90 @@
+"""Measured thickness profiles from an inspection, for a remaining-life restart.
+
+The file is a CSV with a header and the columns ``radius_m``, ``thickness_m`` and
+``operating_hours`` (the same value on every row: the hours the flight had run when it
+was measured). ``#`` lines are comments. Thickness is the axial plate thickness, as in
+the case file (``flight.thickness_m``) and the mesh.
+
+Every check names the file, the row, the column, the value and the allowed range.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import CaseError
+from .loader import Case
+
+COLUMNS = ("radius_m", "thickness_m", "operating_hours")
+
+#: Thickness may exceed nominal by this fraction (gauge scatter) before it is refused.
+THICKNESS_TOLERANCE = 0.02
+
+
+@dataclass(frozen=True)
+class Inspection:
+    """A measured state: axial thickness at radii, after ``operating_hours`` of service."""
+
+    radius_m: np.ndarray
+    thickness_m: np.ndarray
+    operating_hours: float
+    source: str = ""
+
+
+def read_inspection(path: str | Path, case: Case) -> Inspection:
+    """Read and check an inspection CSV against the flight of ``case``."""
+    p = Path(path)
+    label = f"inspection {p.name}"
+    if not p.is_file():
+        raise CaseError(f"--inspection = {str(p)!r}: allowed an existing CSV file with columns {', '.join(COLUMNS)}")
+    lines = [ln for ln in p.read_text(encoding="utf-8").splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    header = tuple(h.strip() for h in next(csv.reader(lines[:1]), []))
+    rows = [dict(zip(header, (v.strip() for v in row))) for row in csv.reader(lines[1:])]
+    missing = [c for c in COLUMNS if c not in header]
+    if missing:
+        raise CaseError(f"{label}: columns = {list(header)!r}: allowed a header with {', '.join(COLUMNS)} (missing {', '.join(missing)})")
+    if len(rows) < 2:
+        raise CaseError(f"{label}: rows = {len(rows)}: allowed at least 2 measured radii")
+
+    def num(i: int, col: str) -> float:
+        raw = rows[i][col]
+        try:
+            v = float(raw)
+        except (TypeError, ValueError):
+            v = math.nan
+        if not math.isfinite(v):
+            raise CaseError(f"{label} row {i + 1}: {col} = {raw!r}: allowed a finite number")
+        return v
+
+    r = np.array([num(i, "radius_m") for i in range(len(rows))])
+    t = np.array([num(i, "thickness_m") for i in range(len(rows))])
+    hours = np.array([num(i, "operating_hours") for i in range(len(rows))])
+
+    ri, ra, t0 = case["flight.inner_radius_m"], case["flight.outer_radius_m"], case["flight.thickness_m"]
+    for i, v in enumerate(r):
+        if v < 0:
+            raise CaseError(f"{label} row {i + 1}: radius_m = {v:g}: allowed [{ri:g}, {ra:g}] (non-negative, on the flight)")
+    bad = np.flatnonzero(np.diff(r) <= 0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise CaseError(f"{label} row {i + 1}: radius_m = {r[i]:g}: allowed above the previous row's {r[i - 1]:g} (radii strictly increasing)")
+    tol = 1e-6 * ra
+    if r[0] > ri + 0.05 * (ra - ri) or r[-1] < ra - 0.05 * (ra - ri) or r[0] < ri - tol or r[-1] > ra + tol:
+        raise CaseError(
+            f"{label}: radius_m spans [{r[0]:g}, {r[-1]:g}]: allowed to cover the case's flight "
+            f"[{ri:g}, {ra:g}] m within 5 % of its width (is it the same flight?)")
+    for i, v in enumerate(t):
+        if v < 0 or v > t0 * (1 + THICKNESS_TOLERANCE):
+            raise CaseError(
+                f"{label} row {i + 1}: thickness_m = {v:g}: allowed [0, {t0 * (1 + THICKNESS_TOLERANCE):g}] "
+                f"(nominal flight.thickness_m = {t0:g} + {THICKNESS_TOLERANCE:.0%})")
+    if np.ptp(hours) > 0:
+        raise CaseError(f"{label}: operating_hours = {sorted(set(hours.tolist()))}: allowed one value on every row")
+    if hours[0] < 0:
+        raise CaseError(f"{label}: operating_hours = {hours[0]:g}: allowed >= 0")
+    return Inspection(radius_m=np.clip(r, ri, ra), thickness_m=np.minimum(t, t0), operating_hours=float(hours[0]), source=str(p))

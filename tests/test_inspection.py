@@ -1,0 +1,70 @@
+"""Inspection files: every malformed file is refused with one line naming the fault."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cases import load_case
+from cases.errors import CaseError
+from cases.inspection import read_inspection
+from cases.outputs import staged_output
+
+CASE = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
+
+
+def _write(tmp_path, body: str) -> Path:
+    p = tmp_path / "insp.csv"
+    p.write_text(body)
+    return p
+
+
+@pytest.fixture(scope="module")
+def case():
+    return load_case(CASE)
+
+
+def test_valid_file_round_trips(tmp_path, case):
+    p = _write(tmp_path, "# measured 2026-11\nradius_m,thickness_m,operating_hours\n"
+                         "0.02,0.008,500\n0.06,0.0075,500\n0.1,0.004,500\n")
+    insp = read_inspection(p, case)
+    np.testing.assert_allclose(insp.radius_m, [0.02, 0.06, 0.1])
+    np.testing.assert_allclose(insp.thickness_m, [0.008, 0.0075, 0.004])
+    assert insp.operating_hours == 500.0
+
+
+@pytest.mark.parametrize("body, match", [
+    ("radius_m,thickness_m\n0.02,0.008\n0.1,0.007\n", r"missing operating_hours"),
+    ("radius_m,thickness_m,operating_hours\n0.02,0.008,10\n", r"rows = 1"),
+    ("radius_m,thickness_m,operating_hours\n-0.02,0.008,10\n0.1,0.007,10\n", r"row 1: radius_m = -0.02"),
+    ("radius_m,thickness_m,operating_hours\n0.02,0.008,10\n0.08,0.007,10\n0.07,0.006,10\n0.1,0.006,10\n",
+     r"row 3: radius_m = 0.07: allowed above"),
+    ("radius_m,thickness_m,operating_hours\n0.02,0.009,10\n0.1,0.007,10\n", r"row 1: thickness_m = 0.009"),
+    ("radius_m,thickness_m,operating_hours\n0.02,0.008,10\n0.1,-0.001,10\n", r"row 2: thickness_m = -0.001"),
+    ("radius_m,thickness_m,operating_hours\n0.2,0.008,10\n0.5,0.007,10\n", r"is it the same flight"),
+    ("radius_m,thickness_m,operating_hours\n0.02,0.008,10\n0.1,0.007,20\n", r"one value on every row"),
+    ("radius_m,thickness_m,operating_hours\n0.02,abc,10\n0.1,0.007,10\n", r"thickness_m = 'abc'"),
+])
+def test_bad_inspection_files(tmp_path, case, body, match):
+    with pytest.raises(CaseError, match=match):
+        read_inspection(_write(tmp_path, body), case)
+
+
+def test_staged_output_leaves_nothing_on_failure(tmp_path):
+    target = tmp_path / "run"
+    with pytest.raises(RuntimeError):
+        with staged_output(target) as d:
+            (d / "summary.json").write_text("{}")
+            raise RuntimeError("boom")
+    assert not target.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_staged_output_keeps_previous_results(tmp_path):
+    target = tmp_path / "run"
+    for n in range(2):
+        with staged_output(target) as d:
+            (d / "n.txt").write_text(str(n))
+    assert (target / "n.txt").read_text() == "1"
+    old = [p for p in tmp_path.iterdir() if p.name.startswith("run.old-")]
+    assert len(old) == 1 and (old[0] / "n.txt").read_text() == "0"
