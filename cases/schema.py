@@ -107,6 +107,22 @@ KEYS: dict[str, Key] = {
            doc="local: atan(H / 2 pi r); constant: the paper's fixed alpha"),
         _k("model.helix_angle_deg", float, 13.4, lo=0.0, hi=89.0, lo_open=True,
            doc="used when model.helix_angle = 'constant' (Table 2)"),
+        # ---- failure criteria (issue 5) ------------------------------------------
+        _k("failure.safety_factor", float, 1.5, lo=1.0, hi=100.0,
+           doc="allowable stress = material.yield_strength_pa / safety_factor"),
+        _k("failure.min_thickness_fraction", float, 0.5, lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+           doc="replace when the local axial thickness falls below this fraction of nominal"),
+        _k("failure.max_edge_recession_m", float, optional=True, lo=0.0, hi=1.0, lo_open=True,
+           doc="worn-through outer edge may recede this far; default: one particle diameter"),
+        _k("failure.max_tip_deflection_m", float, 0.002, lo=0.0, hi=1.0, lo_open=True,
+           doc="outer-edge deflection limit (a fraction of the flight-to-shell clearance)"),
+        # ---- life loop (issue 5) ---------------------------------------------------
+        _k("life.max_thickness_step_fraction", float, 0.05, lo=1e-4, hi=0.5,
+           doc="largest change of the thinnest point per step, as a fraction of nominal"),
+        _k("life.tolerance_hours", float, 0.05, lo=1e-6, hi=1e3, lo_open=True,
+           doc="root-finding tolerance on every criterion's trip time"),
+        _k("life.max_hours", float, 2e5, lo=1.0, hi=1e8,
+           doc="horizon: criteria not tripped by then are reported as not reached"),
     )
 }
 
