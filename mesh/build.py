@@ -1,0 +1,179 @@
+"""``build_flight``: the structured helicoid flight mesh, hexahedra or tetrahedra."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import skfem
+
+from .errors import MeshError, bad
+from .flightmesh import FlightMesh
+from .geometry import FlightGeometry, ThicknessProfile
+from .grid import (BuildSpec, hex_connectivity, layer_heights, node_coordinates, radial_grid,
+                   resolve_circumferential, structured_index)
+
+KINDS = ("hex", "tet")
+ENGINES = ("gmsh", "numpy")
+MAX_EXTENT_DEG = 360.0 * 1000
+
+#: Kuhn split of a hexahedron (skfem corner numbering, see grid.HEX_CORNERS) into six
+#: positively oriented tetrahedra along the (0,0,0)-(1,1,1) diagonal. Every face is cut
+#: along its own min-max diagonal, so neighbouring hexes and the start/end faces match.
+def _kuhn() -> np.ndarray:
+    from itertools import permutations
+
+    from .grid import HEX_CORNERS
+
+    lookup = {tuple(c): n for n, c in enumerate(HEX_CORNERS.tolist())}
+    tets = []
+    for perm in permutations(range(3)):
+        v = [np.zeros(3, int)]
+        for ax in perm:
+            nxt = v[-1].copy()
+            nxt[ax] = 1
+            v.append(nxt)
+        ids = [lookup[tuple(x)] for x in v]
+        inversions = sum(1 for a in range(3) for b in range(a + 1, 3) if perm[a] > perm[b])
+        if inversions % 2:
+            ids[1], ids[2] = ids[2], ids[1]
+        tets.append(ids)
+    return np.array(tets)
+
+
+KUHN_TETS = _kuhn()
+
+
+def _check_int(name: str, v, lo: int, hi: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi:
+        raise bad(name, v, f"a whole number in [{lo}, {hi}]")
+    return int(v)
+
+
+def make_spec(geom: FlightGeometry, profile: ThicknessProfile, *, extent_deg, turns, start_deg, kind,
+              radial_elements, circumferential_elements, thickness_layers, hardfacing_layers,
+              radial_grading, thickness_floor_m, hardfacing_thickness_m, engine) -> BuildSpec:
+    """Validate the build parameters (one-line MeshError naming the field) and resolve defaults."""
+    if (extent_deg is None) == (turns is None):
+        raise bad("extent_deg", extent_deg, "exactly one of extent_deg or turns", f"turns = {turns!r}")
+    if turns is not None:
+        if isinstance(turns, bool) or not isinstance(turns, (int, float)) or not 0 < turns <= 1000:
+            raise bad("turns", turns, "(0, 1000]")
+        extent_deg = 360.0 * turns
+    if isinstance(extent_deg, bool) or not isinstance(extent_deg, (int, float)) \
+            or not (math.isfinite(extent_deg) and 0 < extent_deg <= MAX_EXTENT_DEG):
+        raise bad("extent_deg", extent_deg, f"(0, {MAX_EXTENT_DEG:g}]")
+    if not (isinstance(start_deg, (int, float)) and math.isfinite(start_deg)):
+        raise bad("start_deg", start_deg, "a finite angle in degrees")
+    if kind not in KINDS:
+        raise bad("kind", kind, "one of 'hex', 'tet'")
+    if engine not in ENGINES:
+        raise bad("engine", engine, "one of 'gmsh', 'numpy'")
+    if not (isinstance(radial_grading, (int, float)) and 0.1 <= radial_grading <= 10):
+        raise bad("radial_grading", radial_grading, "[0.1, 10] (ratio of neighbouring radial element widths)")
+    if thickness_floor_m is not None and not (math.isfinite(thickness_floor_m) and thickness_floor_m > 0):
+        raise bad("thickness_floor_m", thickness_floor_m, "(0, inf) or None")
+    if hardfacing_thickness_m is not None and not isinstance(hardfacing_thickness_m, ThicknessProfile):
+        if not (isinstance(hardfacing_thickness_m, (int, float)) and hardfacing_thickness_m > 0):
+            raise bad("hardfacing_thickness_m", hardfacing_thickness_m, "(0, thickness) or None")
+    ri, ra = geom.inner_radius_m, geom.outer_radius_m
+    if not profile.covers(ri, ra):
+        raise bad("ThicknessProfile.radius_m", (float(profile.radius_m[0]), float(profile.radius_m[-1])),
+                  f"samples spanning [{ri:g}, {ra:g}] m")
+    extent = math.radians(extent_deg)
+    if extent_deg > 360.0 + 1e-9:
+        if geom.pitch_m == 0.0:
+            raise bad("extent_deg", extent_deg, "(0, 360] when pitch_m = 0 (flat turns would overlap)")
+        tmax = float(np.max(profile(np.linspace(ri, ra, 64)))) if not profile.is_constant \
+            else float(profile.thickness_m[0])
+        tmax = max(tmax, float(np.max(profile.thickness_m)) if (profile.radius_m.size > 1) else tmax)
+        if tmax >= geom.pitch_m:
+            raise bad("thickness_m", tmax, f"(0, {geom.pitch_m:g}) below the pitch when the flight has"
+                      " more than one turn (turns would overlap)")
+    return BuildSpec(
+        kind=kind, extent_rad=extent, start_rad=math.radians(start_deg),
+        radial_elements=_check_int("radial_elements", radial_elements, 1, 10000),
+        circumferential_elements=resolve_circumferential(extent, circumferential_elements),
+        thickness_layers=_check_int("thickness_layers", thickness_layers, 1, 1000),
+        hardfacing_layers=(0 if hardfacing_thickness_m is None
+                           else _check_int("hardfacing_layers", hardfacing_layers, 1, 1000)),
+        radial_grading=float(radial_grading),
+        thickness_floor_m=None if thickness_floor_m is None else float(thickness_floor_m),
+        engine=engine)
+
+
+def _boundaries(facets: np.ndarray, index: np.ndarray, n_radial_nodes: int, spec: BuildSpec) -> dict:
+    i, j, k = (a[facets] for a in index)
+    tests = {
+        "carrying": k == spec.layers,
+        "underside": k == 0,
+        "shaft": i == 0,
+        "outer": i == n_radial_nodes - 1,
+        "start": j == 0,
+        "end": j == spec.circumferential_elements,
+    }
+    return {name: np.nonzero(np.all(m, axis=0))[0].astype(np.int64) for name, m in tests.items()}
+
+
+def assemble_mesh(geom: FlightGeometry, spec: BuildSpec, p: np.ndarray, hexes: np.ndarray,
+                  index: np.ndarray, n_radial_nodes: int, element_layer: np.ndarray):
+    """skfem mesh with the named boundaries and subdomains from structured indices."""
+    if spec.kind == "tet":
+        t = hexes[KUHN_TETS.T.reshape(4, 6, 1), np.arange(hexes.shape[1])[None, None, :]]
+        t = t.reshape(4, -1)
+        layer = np.repeat(element_layer[None, :], 6, axis=0).reshape(-1)
+        m = skfem.MeshTet1(p, t, validate=False)
+    else:
+        layer = element_layer
+        m = skfem.MeshHex1(p, hexes, validate=False)
+    sub = {"base": np.nonzero(layer < spec.thickness_layers)[0].astype(np.int64)}
+    if spec.hardfacing_layers:
+        sub["hardfacing"] = np.nonzero(layer >= spec.thickness_layers)[0].astype(np.int64)
+    return replace(m, _boundaries=_boundaries(m.facets, index, n_radial_nodes, spec), _subdomains=sub)
+
+
+def build_with_spec(geom: FlightGeometry, profile: ThicknessProfile, spec: BuildSpec,
+                    hardfacing_thickness_m=None, origin: str = "built") -> FlightMesh:
+    """Build from a resolved :class:`BuildSpec` (used by ``build_flight`` and ``morph``)."""
+    radii, r_eff = radial_grid(geom, spec, profile)
+    heights = layer_heights(geom, spec, profile, radii, hardfacing_thickness_m)
+    if spec.engine == "gmsh":
+        from .gmsh_engine import gmsh_topology
+
+        index, hexes, layer = gmsh_topology(geom, spec, radii, heights)
+    else:
+        index = structured_index(radii.size, spec)
+        hexes, layer = hex_connectivity(radii.size, spec)
+    p = node_coordinates(geom, spec, radii, heights, index)
+    m = assemble_mesh(geom, spec, p, hexes, index, radii.size, layer)
+    fm = FlightMesh(mesh=m, geometry=geom, profile=profile, spec=spec, radii_m=radii, node_index=index,
+                    effective_outer_radius_m=r_eff, hardfacing_thickness_m=hardfacing_thickness_m,
+                    origin=origin)
+    if fm.quality.min_jacobian <= 0:
+        raise MeshError(f"mesh: min Jacobian = {fm.quality.min_jacobian:g}: allowed > 0 (inverted element)")
+    return fm
+
+
+def build_flight(geom: FlightGeometry, profile: ThicknessProfile, extent_deg: float | None = None,
+                 start_deg: float = 0.0, kind: str = "hex", radial_elements: int = 10,
+                 circumferential_elements: int | None = None, thickness_layers: int = 2,
+                 radial_grading: float = 1.2, hardfacing_thickness_m=None,
+                 thickness_floor_m: float | None = None, *, turns: float | None = None,
+                 hardfacing_layers: int = 1, engine: str = "numpy") -> FlightMesh:
+    """Mesh the flight over ``extent_deg`` (or ``turns``) from ``start_deg``.
+
+    Structured: ``radial_elements`` graded toward the shaft (each element
+    ``radial_grading`` times wider than its inner neighbour), circumferential
+    elements (None: at most 3 degrees each), ``thickness_layers`` base layers
+    plus ``hardfacing_layers`` under the carrying face when
+    ``hardfacing_thickness_m`` (float or profile) is given. ``kind="tet"`` splits
+    each hexahedron into six tetrahedra. With ``thickness_floor_m`` the edge
+    worn below the floor is cut off (``effective_outer_radius_m``).
+    """
+    spec = make_spec(geom, profile, extent_deg=extent_deg, turns=turns, start_deg=start_deg, kind=kind,
+                     radial_elements=radial_elements, circumferential_elements=circumferential_elements,
+                     thickness_layers=thickness_layers, hardfacing_layers=hardfacing_layers,
+                     radial_grading=radial_grading, thickness_floor_m=thickness_floor_m,
+                     hardfacing_thickness_m=hardfacing_thickness_m, engine=engine)
+    return build_with_spec(geom, profile, spec, hardfacing_thickness_m)

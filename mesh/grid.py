@@ -1,0 +1,172 @@
+"""The structured parameterisation of the flight: radial grid, layers, exact node positions.
+
+A node has structured indices (i, j, k): radial node i, circumferential node j,
+layer node k. Its position is, with c = H / (2 pi) and s = +1 (right) / -1 (left):
+
+    r = r_i-th graded radius,   theta = start + extent * j / n_c,
+    z = s c theta + h_k(r_i),   x = r cos theta,  y = r sin theta,
+
+where h_k is the height above the underside of layer node k: the base layers
+split t - h_f evenly, the hardfacing layers split h_f evenly (h_f = hardfacing
+thickness, 0 without a layer). This is the twisted extrusion of the meridional
+section whose top edge is the polyline through (r_i, t(r_i)). Every builder and
+``morph`` compute positions with :func:`node_coordinates`, so morphing equals
+regenerating to rounding.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import MeshError, bad
+from .geometry import FlightGeometry, ThicknessProfile
+
+#: Largest circumferential element angle chosen automatically (chord error of the
+#: volume about dtheta^2 / 6 = 4.6e-4 at 3 degrees).
+AUTO_ELEMENT_DEG = 3.0
+
+
+@dataclass(frozen=True)
+class BuildSpec:
+    """Every parameter of a build except the thickness profile (what morph keeps)."""
+
+    kind: str
+    extent_rad: float
+    start_rad: float
+    radial_elements: int
+    circumferential_elements: int
+    thickness_layers: int
+    hardfacing_layers: int
+    radial_grading: float
+    thickness_floor_m: float | None
+    engine: str
+
+    @property
+    def layers(self) -> int:
+        return self.thickness_layers + self.hardfacing_layers
+
+
+def graded_radii(r_in_m: float, r_out_m: float, n: int, grading: float) -> np.ndarray:
+    """n + 1 radii from r_in to r_out; each element is ``grading`` times wider than its inner neighbour."""
+    sizes = grading ** np.arange(n, dtype=float)
+    edges = np.concatenate(([0.0], np.cumsum(sizes))) / sizes.sum()
+    r = r_in_m + (r_out_m - r_in_m) * edges
+    r[0], r[-1] = r_in_m, r_out_m
+    return r
+
+
+def radial_grid(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile) -> tuple[np.ndarray, float]:
+    """Radii of the kept radial nodes and the effective outer radius.
+
+    Without a floor every node is kept. With ``thickness_floor_m`` the flight
+    ends at the receding edge r_e, the first radius where t(r) drops below the
+    floor: nodes at or beyond r_e are dropped and the last kept node is moved
+    to r_e; if that leaves a last element narrower than half its graded width,
+    it is merged with its inner neighbour.
+    """
+    ri, ra = geom.inner_radius_m, geom.outer_radius_m
+    full = graded_radii(ri, ra, spec.radial_elements, spec.radial_grading)
+    floor = spec.thickness_floor_m
+    if floor is None:
+        return full, ra
+    re = profile.first_below(floor, ri, ra)
+    if re >= ra:
+        return full, ra
+    width0 = full[1] - full[0]
+    if re - ri < width0:
+        raise MeshError(
+            f"thickness_floor_m = {floor!r}: the flight is worn through at r = {re:.6g} m, "
+            f"less than one element width ({width0:.3g} m) beyond the shaft at {ri:.6g} m; "
+            f"allowed: at least r_i + {width0:.3g} m of flight above the floor")
+    m = int(np.searchsorted(full, re, side="left"))  # full[m-1] < re <= full[m]
+    kept = full[:m].copy()
+    if m >= 2 and re - kept[-1] < 0.5 * (full[m] - full[m - 1]):
+        kept = kept[:-1]
+    return np.concatenate((kept, [re])), re
+
+
+def _thickness_at(value, r: np.ndarray, name: str) -> np.ndarray:
+    if isinstance(value, ThicknessProfile):
+        return value(r)
+    return np.full(r.shape, float(value))
+
+
+def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile, radii: np.ndarray,
+                  hardfacing) -> np.ndarray:
+    """Heights above the underside, shape (n_radial_nodes, layers + 1)."""
+    t = profile(radii)
+    if np.any(t <= 0):
+        k = int(np.argmax(t <= 0))
+        raise MeshError(
+            f"thickness_m = {float(t[k])!r} at r = {radii[k]:.6g} m: allowed > 0 at every kept radius "
+            f"(set thickness_floor_m to drop a worn-through edge)")
+    nb, nh = spec.thickness_layers, spec.hardfacing_layers
+    if nh:
+        h = _thickness_at(hardfacing, radii, "hardfacing_thickness_m")
+        if np.any(h <= 0) or np.any(h >= t):
+            k = int(np.argmax((h <= 0) | (h >= t)))
+            raise MeshError(
+                f"hardfacing_thickness_m = {float(h[k])!r} at r = {radii[k]:.6g} m: "
+                f"allowed (0, {float(t[k]):.6g}) (the thickness there)")
+    else:
+        h = np.zeros_like(t)
+    base = t - h
+    frac_b = np.arange(nb + 1, dtype=float) / nb
+    cols = [base[:, None] * frac_b[None, :]]
+    if nh:
+        frac_h = np.arange(1, nh + 1, dtype=float) / nh
+        cols.append(base[:, None] + h[:, None] * frac_h[None, :])
+    heights = np.concatenate(cols, axis=1)
+    heights[:, -1] = t  # exact carrying face
+    return heights
+
+
+def thetas(spec: BuildSpec) -> np.ndarray:
+    """Circumferential node angles; the last one is start + extent exactly."""
+    n = spec.circumferential_elements
+    return spec.start_rad + spec.extent_rad * (np.arange(n + 1, dtype=float) / n)
+
+
+def node_coordinates(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heights: np.ndarray,
+                     index: np.ndarray) -> np.ndarray:
+    """Positions (3, N) of nodes with structured indices ``index`` = (i, j, k), shape (3, N)."""
+    i, j, k = index
+    th = thetas(spec)[j]
+    r = radii[i]
+    z = geom.sign * geom.lead_per_rad_m * th + heights[i, k]
+    return np.vstack((r * np.cos(th), r * np.sin(th), z))
+
+
+def structured_index(n_radial_nodes: int, spec: BuildSpec) -> np.ndarray:
+    """(i, j, k) of every node, numbered with k fastest, then i, then j (start face first)."""
+    nc, nk = spec.circumferential_elements + 1, spec.layers + 1
+    j, i, k = np.meshgrid(np.arange(nc), np.arange(n_radial_nodes), np.arange(nk), indexing="ij")
+    return np.vstack((i.ravel(), j.ravel(), k.ravel()))
+
+
+#: skfem MeshHex1 local node order as (di, dj, dk) offsets: xi -> radial, eta ->
+#: circumferential, zeta -> thickness (a right-handed, positively oriented map).
+HEX_CORNERS = np.array([(0, 0, 0), (0, 0, 1), (0, 1, 0), (1, 0, 0),
+                        (0, 1, 1), (1, 0, 1), (1, 1, 0), (1, 1, 1)])
+
+
+def hex_connectivity(n_radial_nodes: int, spec: BuildSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Element-to-node array (8, n_el) in skfem order for the numbering of :func:`structured_index`,
+    and the layer index of each element."""
+    nr, nc, nk = n_radial_nodes, spec.circumferential_elements + 1, spec.layers + 1
+    je, ie, ke = np.meshgrid(np.arange(nc - 1), np.arange(nr - 1), np.arange(nk - 1), indexing="ij")
+    je, ie, ke = je.ravel(), ie.ravel(), ke.ravel()
+    di, dj, dk = HEX_CORNERS.T
+    node = ((je[None, :] + dj[:, None]) * nr + (ie[None, :] + di[:, None])) * nk + (ke[None, :] + dk[:, None])
+    return node, ke
+
+
+def resolve_circumferential(extent_rad: float, n: int | None) -> int:
+    if n is None:
+        return max(1, int(math.ceil(math.degrees(extent_rad) / AUTO_ELEMENT_DEG - 1e-9)))
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise bad("circumferential_elements", n, "a whole number >= 1, or None (automatic)")
+    return int(n)
