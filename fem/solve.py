@@ -1,0 +1,312 @@
+"""``fem.solve``: deflection and stresses of one flight mesh under given loads.
+
+What depends on the mesh topology only (DOF numbering, sparsity pattern and scatter map,
+periodic pairing, the constraint transformation, the weld stations) is prepared once in
+a :class:`Topology` and cached, so repeated solves on morphed meshes of the same
+topology (the wear steps of the life loop) pay only for geometry-dependent work.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import OrderedDict
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from skfem import Basis, ElementHex1, ElementTetP1, FacetBasis, MeshHex
+
+from . import assembly
+from .constraints import match_periodic, rotation_z, transformation
+from .elements import ElementSpec, element_spec
+from .errors import FemError, out_of_range
+from .loads import Loads, body_load, facet_load
+from .material import Material
+from .recovery import cauchy_stress, displacement_gradient, lumped_projection, max_principal, von_mises
+from .solvers import solve_spd
+from .weld import WeldStress, linearised
+
+ENDS = ("helical", "translation", "open")
+REQUIRED_BOUNDARIES = ("carrying", "shaft", "outer")
+
+
+@dataclass(frozen=True)
+class StressResult:
+    """Deflection and stresses of the flight (SI). Arrays: per mesh vertex or quadrature point."""
+
+    tip_deflection_m: float            # largest |u| on the outer edge
+    tip_axial_deflection_m: float      # u_z there (negative: down)
+    weld_stress_pa: float              # linearised membrane + bending at the shaft: the failure stress
+    weld_membrane_pa: float
+    weld_bending_pa: float
+    weld_corner_peak_pa: float         # raw singular corner peak (von Mises): reported, never used
+    max_von_mises_pa: float            # over all quadrature points (includes the corner peak)
+    max_principal_pa: float
+    peak_away_from_weld_pa: float      # largest von Mises at r - r_i >= 2 t (the worn region)
+    displacement_m: np.ndarray         # (n_vertices, 3)
+    nodal_von_mises_pa: np.ndarray     # (n_vertices,)
+    nodal_max_principal_pa: np.ndarray
+    von_mises_qp_pa: np.ndarray        # (n_elements, n_qp)
+    max_principal_qp_pa: np.ndarray
+    weld: WeldStress
+    dofs: int                          # unknowns solved for (after clamping and periodicity)
+    total_dofs: int
+    solver: str
+    element: str
+    ends: str
+    applied_load_n: np.ndarray         # resultant of all applied loads (3,)
+    reaction_n: np.ndarray             # resultant of the clamp reactions (3,)
+    seconds: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        """The scalar results, JSON-ready."""
+        keys = ("tip_deflection_m", "tip_axial_deflection_m", "weld_stress_pa", "weld_membrane_pa",
+                "weld_bending_pa", "weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa",
+                "peak_away_from_weld_pa", "dofs", "total_dofs", "solver", "element", "ends")
+        out = {k: getattr(self, k) for k in keys}
+        out["applied_load_n"] = [float(v) for v in self.applied_load_n]
+        out["reaction_n"] = [float(v) for v in self.reaction_n]
+        out["seconds"] = dict(self.seconds)
+        return out
+
+
+@dataclass(frozen=True)
+class Topology:
+    """Everything that depends on the mesh connectivity, element and end conditions only."""
+
+    spec: ElementSpec
+    ends: str
+    n_scalar: int
+    edofs: np.ndarray           # (nel, 3 nb) global vector DOFs per element
+    pattern: assembly.Pattern
+    t: sp.csr_matrix | None     # u = T u_r (periodic); None: plain elimination
+    free: np.ndarray            # free vector DOFs (used when t is None)
+    shaft: np.ndarray           # scalar DOFs on the shaft (clamped)
+    outer: np.ndarray           # scalar DOFs on the outer edge
+    shaft_elements: np.ndarray  # elements with a DOF on the shaft
+    shaft_local: np.ndarray     # (n_shaft_elements, nb) bool: local DOF on the shaft
+    shaft_facets: np.ndarray
+
+    @property
+    def dofs(self) -> int:
+        return int(self.t.shape[1] if self.t is not None else self.free.size)
+
+
+_CACHE: "OrderedDict[tuple, Topology]" = OrderedDict()
+_CACHE_SIZE = 8
+
+
+def _turns(extent_rad: float) -> float:
+    return extent_rad / (2.0 * math.pi)
+
+
+def _check_mesh(flight_mesh, spec: ElementSpec) -> None:
+    mesh = flight_mesh.mesh
+    kind = "hex" if isinstance(mesh, MeshHex) else "tet"
+    if kind != spec.mesh_kind:
+        raise FemError(f"fem.element = {spec.name!r}: needs a {spec.mesh_kind} mesh, got {kind}; "
+                       f"allowed {'HexS2 or Hex2' if kind == 'hex' else 'TetP2'} on this mesh")
+    missing = [b for b in REQUIRED_BOUNDARIES if b not in (mesh.boundaries or {})]
+    if missing:
+        raise FemError(f"mesh.boundaries = {sorted(mesh.boundaries or {})}: missing {missing}; "
+                       f"allowed meshes from mesh.build_flight")
+
+
+def topology(flight_mesh, element: str = "HexS2", ends: str = "helical", basis=None) -> Topology:
+    """The cached :class:`Topology` of ``flight_mesh`` (built on first use)."""
+    spec = element_spec(element)
+    if ends not in ENDS:
+        raise out_of_range("fem.ends", ends, "one of " + ", ".join(repr(e) for e in ENDS))
+    _check_mesh(flight_mesh, spec)
+    mesh = flight_mesh.mesh
+    g = flight_mesh.geometry
+    extent = float(flight_mesh.extent_rad)
+    key = (hash(mesh.t.tobytes()), mesh.t.shape, mesh.p.shape, spec.name, ends, round(extent, 12),
+           float(g.pitch_m), g.handedness)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    if ends == "translation" and abs(_turns(extent) - round(_turns(extent))) > 1e-9:
+        raise FemError(f"fem.ends = 'translation': needs whole turns, extent = "
+                       f"{math.degrees(extent):g} deg; allowed a multiple of 360 deg (or ends = 'helical')")
+    if basis is None:
+        basis = Basis(mesh, spec.make(), intorder=spec.intorder)
+    n = basis.N
+    edofs = assembly.vector_dofs(basis.element_dofs)
+    pat = assembly.pattern(edofs, 3 * n)
+    shaft = basis.get_dofs(mesh.boundaries["shaft"]).all()
+    outer = basis.get_dofs(mesh.boundaries["outer"]).all()
+    if ends == "open":
+        mask = np.ones(3 * n, dtype=bool)
+        mask[(3 * shaft[:, None] + np.arange(3)).ravel()] = False
+        t, free = None, np.flatnonzero(mask)
+    else:
+        for b in ("start", "end"):
+            if b not in mesh.boundaries:
+                raise FemError(f"fem.ends = {ends!r}: mesh has no {b!r} boundary; allowed 'open' for this mesh")
+        start = basis.get_dofs(mesh.boundaries["start"]).all()
+        end = basis.get_dofs(mesh.boundaries["end"]).all()
+        s = 1.0 if g.handedness == "right" else -1.0
+        shift = s * g.pitch_m * extent / (2.0 * math.pi)
+        size = float(np.ptp(mesh.p, axis=1).max())
+        slaves = match_periodic(basis.doflocs, start, end, extent, shift, 1e-6 * size)
+        t, _ = transformation(n, shaft, start, slaves, rotation_z(extent))
+        free = np.empty(0, dtype=np.int64)
+    on_shaft = np.zeros(n, dtype=bool)
+    on_shaft[shaft] = True
+    sel = on_shaft[basis.element_dofs]  # (nb, nel)
+    shaft_elements = np.flatnonzero(sel.any(axis=0))
+    topo = Topology(spec, ends, n, edofs, pat, t, free, shaft, outer, shaft_elements,
+                    sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]))
+    _CACHE[key] = topo
+    if len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return topo
+
+
+def _angles(x: np.ndarray, start_rad: float, pitch_m: float, s: float, t_mid: float) -> np.ndarray:
+    """Unwrapped angle from the start face of points x (3, k) of the flight."""
+    th = np.mod(np.arctan2(x[1], x[0]) - start_rad, 2.0 * math.pi)
+    if pitch_m > 0.0:
+        absolute = th + start_rad
+        k = np.round((s * 2.0 * math.pi * (x[2] - t_mid) / pitch_m - absolute) / (2.0 * math.pi))
+        th = th + 2.0 * math.pi * k
+    return th
+
+
+def solve(flight_mesh, material: Material, loads: Loads, ends: str = "helical",
+          element: str = "HexS2", solver: str = "auto") -> StressResult:
+    """Solve linear elasticity on ``flight_mesh`` clamped at ``shaft``, ``outer`` free.
+
+    ``ends``: 'helical' (periodic sector or turn: u_end = R(extent) u_start), 'translation'
+    (the same on whole turns, where R = I) or 'open'. ``element``: 'HexS2' (default),
+    'Hex2', 'TetP2'. Returns a :class:`StressResult`; ``seconds`` splits assembly, solve
+    and recovery (``topology`` is the part cached across morphed meshes).
+    """
+    sec = {}
+    t0 = time.perf_counter()
+    spec = element_spec(element)
+    _check_mesh(flight_mesh, spec)
+    mesh = flight_mesh.mesh
+    g = flight_mesh.geometry
+    basis = Basis(mesh, spec.make(), intorder=spec.intorder)
+    t1 = time.perf_counter()
+    topo = topology(flight_mesh, element, ends, basis=basis)
+    t2 = time.perf_counter()
+    sec["topology"] = t2 - t1
+    lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
+    k = assembly.stiffness(basis, topo.edofs, topo.pattern, lam, mu)
+    f = np.zeros(3 * topo.n_scalar)
+    fe_body = body_load(basis, loads, material.density_kg_per_m3)
+    if fe_body is not None:
+        np.add.at(f, topo.edofs.ravel(), fe_body.ravel())
+    fb = FacetBasis(mesh, spec.make(), facets=mesh.boundaries["carrying"], intorder=spec.intorder)
+    fe_face = facet_load(fb, loads, g.pitch_m, g.handedness)
+    face_dofs = assembly.vector_dofs(fb.element_dofs)
+    np.add.at(f, face_dofs.ravel(), fe_face.ravel())
+    t3 = time.perf_counter()
+    sec["assembly"] = (t1 - t0) + (t3 - t2)
+
+    if topo.t is not None:
+        kr = (topo.t.T @ k @ topo.t).tocsr()
+        ur, name = solve_spd(kr, topo.t.T @ f, solver)
+        u = topo.t @ ur
+    else:
+        fr = topo.free
+        ur, name = solve_spd(k[fr][:, fr].tocsr(), f[fr], solver)
+        u = np.zeros(3 * topo.n_scalar)
+        u[fr] = ur
+    t4 = time.perf_counter()
+    sec["solve"] = t4 - t3
+
+    res = _recover(flight_mesh, basis, topo, material, k, f, u, fe_body, fe_face, fb)
+    t5 = time.perf_counter()
+    sec["recovery"] = t5 - t4
+    sec["total"] = t5 - t0
+    return StressResult(**res, dofs=topo.dofs, total_dofs=3 * topo.n_scalar, solver=name,
+                        element=spec.name, ends=ends, seconds=sec)
+
+
+def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe_body, fe_face, fb):
+    mesh = flight_mesh.mesh
+    g = flight_mesh.geometry
+    lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
+    uu = u.reshape(-1, 3)
+    nel = mesh.t.shape[1]
+    vm = np.empty((nel, basis.dx.shape[1]))
+    p1 = np.empty_like(vm)
+    grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])
+    for lo in range(0, nel, assembly.CHUNK):
+        hi = min(nel, lo + assembly.CHUNK)
+        gr = grads_all[:, :, lo:hi].transpose(2, 3, 0, 1)
+        sig = cauchy_stress(displacement_gradient(gr, uu[basis.element_dofs[:, lo:hi].T]), lam, mu)
+        vm[lo:hi] = von_mises(sig)
+        p1[lo:hi] = max_principal(sig)
+    vertex_el = ElementHex1() if isinstance(mesh, MeshHex) else ElementTetP1()
+    vb = Basis(mesh, vertex_el, quadrature=basis.quadrature)
+    nv = mesh.nvertices
+    nodal_vm = lumped_projection(vm, vb, nv)
+    nodal_p1 = lumped_projection(p1, vb, nv)
+
+    # tip: outer edge
+    tip = uu[topo.outer]
+    i_tip = int(np.argmax(np.linalg.norm(tip, axis=1)))
+
+    # weld: element nodal forces at the shaft DOFs
+    se = topo.shaft_elements
+    ke = assembly.element_stiffness(assembly.scalar_gradients(basis, se), basis.dx[se], lam, mu)
+    qe = np.einsum("eij,ej->ei", ke, u[topo.edofs[se]])
+    pos = np.full(nel, -1)
+    pos[se] = np.arange(se.size)
+    if fe_body is not None:
+        qe -= fe_body[se]
+    face_el = fb.tind
+    hit = pos[face_el] >= 0
+    np.add.at(qe, pos[face_el[hit]], -fe_face[hit])
+    qe = qe.reshape(se.size, -1, 3)
+    el_idx, loc = np.nonzero(topo.shaft_local)
+    forces = qe[el_idx, loc]
+    sdofs = basis.element_dofs[loc, se[el_idx]]
+    pts = basis.doflocs[:, sdofs]
+    s = 1.0 if g.handedness == "right" else -1.0
+    # two passes: the first unwraps with the underside (valid for t < H / 2), the second mid-section
+    th = _angles(pts, flight_mesh.start_rad, g.pitch_m, s, 0.0)
+    zeta = pts[2] - s * g.pitch_m * (th + flight_mesh.start_rad) / (2.0 * math.pi)
+    t_root = float(np.ptp(zeta))
+    th = _angles(pts, flight_mesh.start_rad, g.pitch_m, s, 0.5 * t_root)
+    zeta = pts[2] - s * g.pitch_m * (th + flight_mesh.start_rad) / (2.0 * math.pi)
+    t_root = float(np.ptp(zeta))
+    extent = float(flight_mesh.extent_rad)
+    ri = g.inner_radius_m
+    n_st = 1 if topo.ends != "open" else max(1, int(round(extent * ri / t_root)))
+    # stations by the angle of each shaft element's centroid
+    sfb = FacetBasis(mesh, vertex_el, facets=topo.shaft_facets, intorder=2)
+    fac_area = sfb.dx.sum(axis=1)
+    fac_el = mesh.f2t[0, topo.shaft_facets]
+    cen = mesh.p[:, mesh.t[:, se]].mean(axis=1)
+    st_el = np.minimum((_angles(cen, flight_mesh.start_rad, g.pitch_m, s, 0.5 * t_root)
+                        / extent * n_st).astype(int), n_st - 1)
+    st_el = np.maximum(st_el, 0)
+    area = np.bincount(st_el[pos[fac_el]], weights=fac_area, minlength=n_st)
+    centres = (np.arange(n_st) + 0.5) * extent / n_st
+    weld = linearised(forces, pts, zeta, st_el[el_idx], area, centres)
+
+    # peaks
+    shaft_vm = vm[se].max()
+    xq = basis.global_coordinates().value
+    rq = np.hypot(xq[0], xq[1])
+    away = rq - ri >= 2.0 * t_root
+    peak_away = float(vm[away].max()) if away.any() else float("nan")
+    reaction = (k @ u - f).reshape(-1, 3)[topo.shaft].sum(axis=0)
+    return dict(
+        tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
+        tip_axial_deflection_m=float(tip[i_tip, 2]),
+        weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
+        weld_bending_pa=weld.bending_pa, weld_corner_peak_pa=float(shaft_vm),
+        max_von_mises_pa=float(vm.max()), max_principal_pa=float(p1.max()),
+        peak_away_from_weld_pa=peak_away,
+        displacement_m=uu[:nv].copy(), nodal_von_mises_pa=nodal_vm, nodal_max_principal_pa=nodal_p1,
+        von_mises_qp_pa=vm, max_principal_qp_pa=p1, weld=weld,
+        applied_load_n=f.reshape(-1, 3).sum(axis=0), reaction_n=reaction)

@@ -1,0 +1,89 @@
+"""Direct solution of the symmetric positive definite system, solver chosen automatically.
+
+Order of preference: MKL PARDISO (``pypardiso``) in its symmetric positive definite mode,
+CHOLMOD (``scikit-sparse``), then scipy's SuperLU. The name of the one that ran is returned.
+A model too large for the memory of this machine is refused before it is attempted.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .errors import FemError, out_of_range
+
+#: Measured: a direct solve of 0.27M DOFs of quadratic hexes took 6-9 GB (stack-notes).
+BYTES_PER_DOF = 35e3
+SOLVERS = ("auto", "pardiso", "cholmod", "scipy")
+
+
+def available() -> list[str]:
+    out = []
+    if importlib.util.find_spec("pypardiso") is not None:
+        out.append("pardiso")
+    if importlib.util.find_spec("sksparse") is not None:
+        out.append("cholmod")
+    out.append("scipy")
+    return out
+
+
+def choose(name: str = "auto") -> str:
+    if name not in SOLVERS:
+        raise out_of_range("fem.solver", name, "one of " + ", ".join(repr(s) for s in SOLVERS))
+    have = available()
+    if name == "auto":
+        return have[0]
+    if name not in have:
+        raise out_of_range("fem.solver", name, "one of the installed: " + ", ".join(repr(s) for s in have))
+    return name
+
+
+def available_memory_bytes() -> float:
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:  # pragma: no cover - not Linux
+        pass
+    return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+
+
+def check_size(n_dofs: int, memory_bytes: float | None = None) -> None:
+    """Refuse a direct solve that would not fit (80 % of the available memory)."""
+    mem = available_memory_bytes() if memory_bytes is None else memory_bytes
+    limit = int(0.8 * mem / BYTES_PER_DOF)
+    if n_dofs > limit:
+        raise FemError(f"model dofs = {n_dofs}: allowed at most {limit} on this machine "
+                       f"({mem / 1e9:.1f} GB available, a direct solve needs about "
+                       f"{BYTES_PER_DOF / 1e3:.0f} kB per DOF); coarsen the mesh or use the sector model")
+
+
+_PARDISO = []
+
+
+def _pardiso():
+    """One PyPardisoSolver per process: creating one looks up libmkl_rt (about 0.3 s)."""
+    if not _PARDISO:
+        import pypardiso
+        _PARDISO.append(pypardiso.PyPardisoSolver(mtype=2))  # real symmetric positive definite
+    return _PARDISO[0]
+
+
+def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto") -> tuple[np.ndarray, str]:
+    """Solve K u = f for symmetric positive definite K; return (u, solver name)."""
+    name = choose(solver)
+    check_size(k.shape[0])
+    if name == "pardiso":
+        ps = _pardiso()
+        u = ps.solve(sp.triu(k, format="csr"), f)
+        ps.free_memory(everything=True)  # bounded memory: keep no factorisation between solves
+        return np.asarray(u).ravel(), "pardiso"
+    if name == "cholmod":  # pragma: no cover - not installed here
+        from sksparse.cholmod import cholesky
+        return cholesky(sp.csc_matrix(k))(f), "cholmod"
+    return spla.spsolve(sp.csc_matrix(k), f, permc_spec="MMD_AT_PLUS_A"), "scipy"
