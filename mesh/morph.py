@@ -1,0 +1,82 @@
+"""``morph``: move the nodes of a structured flight mesh to a new thickness profile, no Gmsh."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from .build import build_with_spec
+from .errors import MeshError
+from .flightmesh import FlightMesh
+from .geometry import ThicknessProfile
+from .grid import layer_heights, node_coordinates, radial_grid
+from .quality import QualityLimits, mesh_quality
+
+KEEP = object()
+
+#: skfem's cached topology (functions of ``t`` only) carried over to the morphed mesh.
+_TOPOLOGY_CACHE = ("_facets", "_t2f", "_f2t", "_edges", "_t2e", "_boundary_facets", "_boundary_edges",
+                   "_interior_facets", "_nodes_set")
+
+
+def _acceptable(q, limits: QualityLimits) -> bool:
+    return (q.min_jacobian > 0 and q.min_scaled_jacobian >= limits.min_scaled_jacobian
+            and q.max_aspect_ratio <= limits.max_aspect_ratio)
+
+
+def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness_m=KEEP,
+          limits: QualityLimits = QualityLimits(), regenerate: bool = True) -> FlightMesh:
+    """The mesh of ``fm`` with its nodes moved to ``new_profile``: same topology and tags.
+
+    Node positions come from the same formula as the builders
+    (``grid.node_coordinates`` on the stored structured indices), so a morph
+    equals a regeneration to rounding. The result's ``origin`` is "morphed".
+
+    It regenerates (``origin`` "regenerated", new topology) instead when the
+    receding edge drops or adds radial nodes (wear-through with a floor), when
+    a node's thickness would be non-positive, or when the morphed elements
+    break ``limits`` (positive Jacobian at every quadrature point, minimum
+    scaled Jacobian, maximum aspect ratio). With ``regenerate=False`` those
+    cases raise :class:`MeshError`. A regenerated mesh that still breaks the
+    limits raises :class:`MeshError`.
+    """
+    hf = fm.hardfacing_thickness_m if hardfacing_thickness_m is KEEP else hardfacing_thickness_m
+    if (hf is None) != (fm.hardfacing_thickness_m is None):
+        raise MeshError(f"hardfacing_thickness_m = {hf!r}: allowed only when the mesh has a hardfacing layer "
+                        "(and required when it has one); regenerate with build_flight to change the layers")
+    geom, spec = fm.geometry, fm.spec
+    if not new_profile.covers(geom.inner_radius_m, geom.outer_radius_m):
+        raise MeshError(f"ThicknessProfile.radius_m = {new_profile.radius_m[[0, -1]].tolist()!r}: "
+                        f"allowed samples spanning [{geom.inner_radius_m:g}, {geom.outer_radius_m:g}] m")
+    reason = ""
+    try:
+        radii, r_eff = radial_grid(geom, spec, new_profile)
+        if radii.size != fm.radii_m.size:
+            reason = f"receding edge changed the radial nodes ({fm.radii_m.size} -> {radii.size})"
+        else:
+            heights = layer_heights(geom, spec, new_profile, radii, hf)
+    except MeshError as exc:
+        reason = str(exc)
+    if not reason:
+        p = node_coordinates(geom, spec, radii, heights, fm.node_index)
+        m = replace(fm.mesh, doflocs=p)
+        for name in _TOPOLOGY_CACHE:
+            if name in fm.mesh.__dict__:
+                m.__dict__[name] = fm.mesh.__dict__[name]
+        q = mesh_quality(m)
+        if _acceptable(q, limits):
+            out = FlightMesh(mesh=m, geometry=geom, profile=new_profile, spec=spec, radii_m=radii,
+                             node_index=fm.node_index, effective_outer_radius_m=r_eff,
+                             hardfacing_thickness_m=hf, origin="morphed")
+            out.__dict__["quality"] = q
+            return out
+        reason = (f"morphed quality min scaled Jacobian {q.min_scaled_jacobian:.3g}, "
+                  f"max aspect ratio {q.max_aspect_ratio:.3g} beyond the limits {limits}")
+    if not regenerate:
+        raise MeshError(f"morph: {reason}; allowed only with regenerate=True")
+    new = build_with_spec(geom, new_profile, spec, hf, origin="regenerated")
+    if not _acceptable(new.quality, limits):
+        raise MeshError(
+            f"mesh quality: min scaled Jacobian = {new.quality.min_scaled_jacobian:.3g}, max aspect ratio = "
+            f"{new.quality.max_aspect_ratio:.3g}: allowed >= {limits.min_scaled_jacobian:g} and "
+            f"<= {limits.max_aspect_ratio:g} (after regeneration; {reason})")
+    return new
