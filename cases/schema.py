@@ -123,6 +123,22 @@ KEYS: dict[str, Key] = {
            doc="root-finding tolerance on every criterion's trip time"),
         _k("life.max_hours", float, 2e5, lo=1.0, hi=1e8,
            doc="horizon: criteria not tripped by then are reported as not reached"),
+        # ---- mesh (issue 3; mesh.build_flight) -------------------------------------
+        _k("mesh.kind", str, "hex", choices=("hex", "tet"),
+           doc="structured trilinear hexahedra, or each hexahedron split into six tetrahedra"),
+        _k("mesh.radial_elements", int, 10, lo=1, hi=2000),
+        _k("mesh.circumferential_elements", int, optional=True, lo=1, hi=100000,
+           doc="over the whole extent; default: at most 3 degrees per element"),
+        _k("mesh.thickness_layers", int, 2, lo=1, hi=100, doc="element layers through the base plate"),
+        _k("mesh.hardfacing_layers", int, 1, lo=1, hi=100, doc="element layers through the hardfacing"),
+        _k("mesh.radial_grading", float, 1.2, lo=0.1, hi=10.0,
+           doc="width ratio of neighbouring radial elements; > 1 is finer toward the shaft"),
+        _k("mesh.sector_deg", float, optional=True, lo=0.0, hi=360000.0, lo_open=True,
+           doc="angular extent of the meshed flight; default: mesh.turns"),
+        _k("mesh.turns", float, 1.0, lo=0.0, hi=1000.0, lo_open=True,
+           doc="extent in turns when mesh.sector_deg is not given"),
+        _k("mesh.thickness_floor_m", float, optional=True, lo=0.0, hi=0.05, lo_open=True,
+           doc="a worn edge thinner than this is cut off (wear-through)"),
     )
 }
 

@@ -160,7 +160,7 @@ def build_flight(geom: FlightGeometry, profile: ThicknessProfile, extent_deg: fl
                  circumferential_elements: int | None = None, thickness_layers: int = 2,
                  radial_grading: float = 1.2, hardfacing_thickness_m=None,
                  thickness_floor_m: float | None = None, *, turns: float | None = None,
-                 hardfacing_layers: int = 1, engine: str = "numpy") -> FlightMesh:
+                 hardfacing_layers: int = 1, engine: str = "gmsh") -> FlightMesh:
     """Mesh the flight over ``extent_deg`` (or ``turns``) from ``start_deg``.
 
     Structured: ``radial_elements`` graded toward the shaft (each element

@@ -57,12 +57,18 @@ def boundary_point_tags(fm: FlightMesh) -> dict[str, np.ndarray]:
     return out
 
 
+def check_path(path) -> str:
+    """The meshio format for ``path``'s suffix, or a MeshError."""
+    fmt = FORMATS.get(Path(path).suffix.lower())
+    if fmt is None:
+        raise bad("path", str(path), "a file name ending in " + ", ".join(FORMATS))
+    return fmt
+
+
 def write_mesh(path, fm: FlightMesh, point_data: dict | None = None, cell_data: dict | None = None) -> Path:
     """Write ``fm`` to ``path`` (.msh, .vtu or .xdmf by suffix); boundary tags go in as point data."""
     p = Path(path)
-    fmt = FORMATS.get(p.suffix.lower())
-    if fmt is None:
-        raise bad("path", str(p), "a file name ending in " + ", ".join(FORMATS))
+    fmt = check_path(p)
     pd = {**boundary_point_tags(fm), **(point_data or {})}
     mio = to_meshio(fm, pd, cell_data)
     if fmt == "gmsh":

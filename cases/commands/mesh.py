@@ -1,0 +1,89 @@
+"""``flightlife mesh``: build the flight mesh of a case and write it (.msh, .vtu, .xdmf)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .common import add_case_arguments, case_from_args, print_json
+
+HELP = "build the helicoid flight mesh of a case (new flight) and write it with meshio"
+
+
+def geometry_from_case(case):
+    """(FlightGeometry, ThicknessProfile, hardfacing thickness or None) of a validated case."""
+    from mesh import FlightGeometry, ThicknessProfile
+
+    geom = FlightGeometry(inner_radius_m=case["flight.inner_radius_m"], outer_radius_m=case["flight.outer_radius_m"],
+                          pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"])
+    hf = case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else None
+    return geom, ThicknessProfile.constant(case["flight.thickness_m"]), hf
+
+
+def mesh_options_from_case(case) -> dict:
+    """Keyword arguments of ``mesh.build_flight`` from the case's [mesh] section."""
+    opts = dict(kind=case["mesh.kind"], radial_elements=case["mesh.radial_elements"],
+                circumferential_elements=case["mesh.circumferential_elements"],
+                thickness_layers=case["mesh.thickness_layers"], hardfacing_layers=case["mesh.hardfacing_layers"],
+                radial_grading=case["mesh.radial_grading"], thickness_floor_m=case["mesh.thickness_floor_m"])
+    if case["mesh.sector_deg"] is not None:
+        opts["extent_deg"] = case["mesh.sector_deg"]
+    else:
+        opts["turns"] = case["mesh.turns"]
+    return opts
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_case_arguments(parser)
+    parser.add_argument("--kind", choices=("hex", "tet"), default=None, help="element kind (default: mesh.kind)")
+    ext = parser.add_mutually_exclusive_group()
+    ext.add_argument("--sector-deg", type=float, default=None, metavar="X", help="mesh a helical sector of X degrees")
+    ext.add_argument("--turns", type=float, default=None, metavar="N", help="mesh N full turns")
+    parser.add_argument("--out", required=True, metavar="FILE", help="output mesh: .msh, .vtu or .xdmf")
+    parser.add_argument("--json", action="store_true", help="print a JSON summary instead of text")
+
+
+def run(args: argparse.Namespace) -> int:
+    from mesh import build_flight, write_mesh
+    from mesh.measure import face_area_m2, mesh_volume_m3
+
+    from mesh.export import check_path
+
+    check_path(args.out)
+    case = case_from_args(args)
+    geom, profile, hf = geometry_from_case(case)
+    opts = mesh_options_from_case(case)
+    if args.kind:
+        opts["kind"] = args.kind
+    if args.sector_deg is not None:
+        opts.pop("turns", None)
+        opts["extent_deg"] = args.sector_deg
+    elif args.turns is not None:
+        opts.pop("extent_deg", None)
+        opts["turns"] = args.turns
+    fm = build_flight(geom, profile, hardfacing_thickness_m=hf, **opts)
+    out = write_mesh(Path(args.out), fm)
+    summary = {
+        "elements": int(fm.mesh.t.shape[1]),
+        "nodes": int(fm.mesh.p.shape[1]),
+        "volume_m3": mesh_volume_m3(fm),
+        "carrying_area_m2": face_area_m2(fm, "carrying"),
+        "shaft_area_m2": face_area_m2(fm, "shaft"),
+        "min_scaled_jacobian": fm.quality.min_scaled_jacobian,
+        "max_aspect_ratio": fm.quality.max_aspect_ratio,
+        "kind": fm.kind,
+        "extent_deg": fm.extent_rad * 180.0 / 3.141592653589793,
+        "effective_outer_radius_m": fm.effective_outer_radius_m,
+        "subdomains": sorted(fm.mesh.subdomains),
+        "out": str(out),
+    }
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"{summary['kind']} mesh, {summary['extent_deg']:g} deg: {summary['elements']} elements, "
+              f"{summary['nodes']} nodes")
+        print(f"volume {summary['volume_m3']:.6e} m^3, carrying face {summary['carrying_area_m2']:.6e} m^2")
+        print(f"min scaled Jacobian {summary['min_scaled_jacobian']:.4f}, "
+              f"max aspect ratio {summary['max_aspect_ratio']:.3g}")
+        print(f"wrote {out}")
+    return 0
