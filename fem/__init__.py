@@ -1,1 +1,25 @@
-"""Linear elasticity with scikit-fem on a given flight mesh and given loads."""
+"""Linear elasticity with scikit-fem on a given flight mesh and given loads.
+
+Public API::
+
+    fem.solve(flight_mesh, material, loads, ends="helical", element="HexS2", solver="auto") -> StressResult
+    fem.Material(youngs_modulus_pa, poisson_ratio, density_kg_per_m3)
+    fem.Loads(traction=None, uniform_pressure_pa=None, angular_speed_rad_per_s=0.0,
+              gravity_m_per_s2=0.0, load_factor=1.0)
+    fem.plate.annular_plate(inner_radius_m, outer_radius_m, thickness_m, pressure_pa, material)
+    fem.inp.write_inp(path, flight_mesh, material, loads, element="HexS2", ends="open")
+
+``fem`` imports ``mesh`` at most, never ``wear`` or ``cases``: the traction arrives as a
+plain callable ``traction(r_m) -> (pressure_pa, shear_pa)``. See docs/fem.md.
+"""
+
+from .elements import ELEMENTS, REFUSED, element_spec
+from .errors import FemError
+from .loads import Loads
+from .material import Material
+from .plate import PlateResult, annular_plate, kirchhoff_coefficients
+from . import constraints
+from .solve import ENDS, StressResult, solve, topology
+
+__all__ = ["ELEMENTS", "ENDS", "REFUSED", "FemError", "Loads", "Material", "PlateResult", "StressResult",
+           "annular_plate", "element_spec", "kirchhoff_coefficients", "solve", "topology"]

@@ -79,10 +79,10 @@ def face_traction_vectors(x: np.ndarray, n_out: np.ndarray, loads: Loads, pitch_
 
 def facet_load(fbasis, loads: Loads, pitch_m: float, handedness: str) -> tuple[np.ndarray, np.ndarray]:
     """Consistent nodal forces of the carrying-face traction: (element dofs (nf, 3 nb), values)."""
-    x = fbasis.global_coordinates().value
+    x = np.asarray(fbasis.global_coordinates())
     n = np.asarray(fbasis.normals)
     tr = face_traction_vectors(x, n, loads, pitch_m, handedness)  # (3, nf, nq)
-    phi = np.stack([fbasis.basis[a][0].value for a in range(fbasis.Nbfun)])  # (nb, nf, nq)
+    phi = np.stack([np.asarray(fbasis.basis[a][0]) for a in range(fbasis.Nbfun)])  # (nb, nf, nq)
     fe = np.einsum("afq,ifq,fq->fai", phi, tr, fbasis.dx)
     return fe.reshape(fe.shape[0], -1)
 
@@ -92,9 +92,9 @@ def body_load(basis, loads: Loads, density_kg_per_m3: float) -> np.ndarray | Non
     om2, g = loads.angular_speed_rad_per_s**2, loads.gravity_m_per_s2
     if om2 == 0.0 and g == 0.0:
         return None
-    x = basis.global_coordinates().value  # (3, nel, nq)
+    x = np.asarray(basis.global_coordinates())  # (3, nel, nq)
     b = density_kg_per_m3 * loads.load_factor * np.stack(
         [om2 * x[0], om2 * x[1], np.full_like(x[2], -g)])
-    phi = np.stack([basis.basis[a][0].value for a in range(basis.Nbfun)])
+    phi = np.stack([np.asarray(basis.basis[a][0]) for a in range(basis.Nbfun)])
     fe = np.einsum("aeq,ieq,eq->eai", phi, b, basis.dx)
     return fe.reshape(fe.shape[0], -1)

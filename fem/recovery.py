@@ -29,13 +29,9 @@ def max_principal(s: np.ndarray) -> np.ndarray:
     return np.linalg.eigvalsh(s)[..., -1]
 
 
-def lumped_projection(values_qp: np.ndarray, vertex_basis, n_vertices: int) -> np.ndarray:
-    """Vertex values by row-sum (lumped) L2 projection onto the linear vertex basis:
-    v_a = sum_e,q phi_a s w / sum_e,q phi_a w, with phi_a >= 0 on hexahedra and tetrahedra."""
-    phi = np.stack([vertex_basis.basis[a][0].value for a in range(vertex_basis.Nbfun)])  # (nv, nel, nq)
-    w = phi * vertex_basis.dx
-    dofs = vertex_basis.element_dofs  # (nv, nel)
-    num = np.bincount(dofs.ravel(), weights=np.einsum("aeq,eq->ae", w, values_qp).ravel(),
-                      minlength=n_vertices)
-    den = np.bincount(dofs.ravel(), weights=w.sum(axis=2).ravel(), minlength=n_vertices)
-    return num / np.where(den > 0, den, 1.0)
+def vertex_average(values_ev: np.ndarray, t: np.ndarray, n_vertices: int) -> np.ndarray:
+    """Nodal values: the mean over the elements at each vertex of the element's own value
+    there (``values_ev`` (nel, nv) at the element's vertices in the order of ``t`` (nv, nel))."""
+    num = np.bincount(t.T.ravel(), weights=values_ev.ravel(), minlength=n_vertices)
+    cnt = np.bincount(t.T.ravel(), minlength=n_vertices)
+    return num / np.maximum(cnt, 1)

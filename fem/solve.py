@@ -23,7 +23,7 @@ from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
 from .loads import Loads, body_load, facet_load
 from .material import Material
-from .recovery import cauchy_stress, displacement_gradient, lumped_projection, max_principal, von_mises
+from .recovery import cauchy_stress, displacement_gradient, max_principal, vertex_average, von_mises
 from .solvers import solve_spd
 from .weld import WeldStress, linearised
 
@@ -244,11 +244,17 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
         sig = cauchy_stress(displacement_gradient(gr, uu[basis.element_dofs[:, lo:hi].T]), lam, mu)
         vm[lo:hi] = von_mises(sig)
         p1[lo:hi] = max_principal(sig)
+    # the element's own stress at its vertices (a quadrature rule whose points are the
+    # reference vertices, in the order of mesh.t), averaged over the elements at each vertex
     vertex_el = ElementHex1() if isinstance(mesh, MeshHex) else ElementTetP1()
-    vb = Basis(mesh, vertex_el, quadrature=basis.quadrature)
+    ref = vertex_el.doflocs.T
+    bv = Basis(mesh, basis.elem, quadrature=(ref, np.ones(ref.shape[1])))
+    gv = np.stack([bv.basis[a][0].grad for a in range(bv.Nbfun)]).transpose(2, 3, 0, 1)
+    sig_v = cauchy_stress(displacement_gradient(gv, uu[basis.element_dofs.T]), lam, mu)
+    vm_v, p1_v = von_mises(sig_v), max_principal(sig_v)
     nv = mesh.nvertices
-    nodal_vm = lumped_projection(vm, vb, nv)
-    nodal_p1 = lumped_projection(p1, vb, nv)
+    nodal_vm = vertex_average(vm_v, mesh.t, nv)
+    nodal_p1 = vertex_average(p1_v, mesh.t, nv)
 
     # tip: outer edge
     tip = uu[topo.outer]
@@ -294,8 +300,11 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
     weld = linearised(forces, pts, zeta, st_el[el_idx], area, centres)
 
     # peaks
-    shaft_vm = vm[se].max()
-    xq = basis.global_coordinates().value
+    # raw corner peak: the largest element-vertex von Mises at a vertex on the shaft
+    on_shaft_v = np.zeros(nv, dtype=bool)
+    on_shaft_v[topo.shaft[topo.shaft < nv]] = True
+    shaft_vm = vm_v[on_shaft_v[mesh.t.T]].max()
+    xq = np.asarray(basis.global_coordinates())
     rq = np.hypot(xq[0], xq[1])
     away = rq - ri >= 2.0 * t_root
     peak_away = float(vm[away].max()) if away.any() else float("nan")
@@ -305,7 +314,7 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
         tip_axial_deflection_m=float(tip[i_tip, 2]),
         weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
         weld_bending_pa=weld.bending_pa, weld_corner_peak_pa=float(shaft_vm),
-        max_von_mises_pa=float(vm.max()), max_principal_pa=float(p1.max()),
+        max_von_mises_pa=float(max(vm.max(), vm_v.max())), max_principal_pa=float(max(p1.max(), p1_v.max())),
         peak_away_from_weld_pa=peak_away,
         displacement_m=uu[:nv].copy(), nodal_von_mises_pa=nodal_vm, nodal_max_principal_pa=nodal_p1,
         von_mises_qp_pa=vm, max_principal_qp_pa=p1, weld=weld,

@@ -1,0 +1,62 @@
+"""Element choice, refusals, solver choice and the memory guard."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import fem
+from fem import solvers
+from test_fem_support import sector
+
+MAT = fem.Material()
+LOADS = fem.Loads(uniform_pressure_pa=5e3)
+
+
+def test_linear_tets_are_refused_with_the_locking_message():
+    sm = sector(tet=True)
+    with pytest.raises(fem.FemError, match=r"fem.element = 'TetP1': refused, linear tetrahedra lock.*14 %"):
+        fem.solve(sm, MAT, LOADS, element="TetP1")
+
+
+def test_unknown_element_and_wrong_mesh_kind():
+    with pytest.raises(fem.FemError, match="fem.element = 'Q9'"):
+        fem.solve(sector(), MAT, LOADS, element="Q9")
+    with pytest.raises(fem.FemError, match="needs a tet mesh"):
+        fem.solve(sector(), MAT, LOADS, element="TetP2")
+
+
+def test_pardiso_and_scipy_agree():
+    if "pardiso" not in solvers.available():
+        pytest.skip("pypardiso not installed")
+    sm = sector(nr=6, nc=2, nl=2)
+    a = fem.solve(sm, MAT, LOADS, solver="pardiso")
+    b = fem.solve(sm, MAT, LOADS, solver="scipy")
+    assert (a.solver, b.solver) == ("pardiso", "scipy")
+    assert np.abs(a.displacement_m - b.displacement_m).max() <= 1e-9 * np.abs(b.displacement_m).max()
+
+
+def test_automatic_choice_prefers_the_fast_solver():
+    assert solvers.choose("auto") == solvers.available()[0]
+    assert solvers.available()[-1] == "scipy"
+
+
+def test_model_too_large_for_memory_is_refused():
+    with pytest.raises(fem.FemError, match=r"model dofs = 1000000: allowed at most 22857"):
+        solvers.check_size(1_000_000, memory_bytes=1e9)
+
+
+def test_material_ranges():
+    with pytest.raises(fem.FemError, match="material.poisson_ratio = 0.5"):
+        fem.Material(poisson_ratio=0.5)
+
+
+def test_equilibrium_reaction_balances_applied_load_open_ends():
+    """Open ends: the clamp reaction balances all applied loads (conservation of momentum)."""
+    sm = sector(extent_deg=30.0, nr=6, nc=4, nl=2)
+    loads = fem.Loads(uniform_pressure_pa=5e3, angular_speed_rad_per_s=29.3, gravity_m_per_s2=9.81)
+    r = fem.solve(sm, MAT, loads, ends="open")
+    assert np.abs(r.reaction_n + r.applied_load_n).max() <= 1e-8 * np.abs(r.applied_load_n).max()
+    # and the weld stations together carry the whole radial moment: one station per about t
+    assert r.weld.station_stress_pa.size == round(np.radians(30.0) * 0.02 / 0.008)
