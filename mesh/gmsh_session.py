@@ -5,7 +5,7 @@ no config files, no SIGINT handler so it also works off the main thread's
 signal machinery and in worker processes), adds a fresh model, and on exit
 removes the model and finalises Gmsh, even when the body raises. If Gmsh was
 already initialised by the caller, the session only adds and removes its own
-model and leaves Gmsh initialised.
+model, makes the caller's model current again and leaves Gmsh initialised.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ def gmsh_session(name: str = "flight", threads: int = 1):
         if owner:
             gmsh.initialize([], readConfigFiles=False, run=False, interruptible=False)
         model = f"{name}-{next(_COUNTER)}"
+        previous = None if owner else gmsh.model.getCurrent()
         try:
             gmsh.option.setNumber("General.Terminal", 0)
             gmsh.option.setNumber("General.Verbosity", 1)
@@ -39,6 +40,8 @@ def gmsh_session(name: str = "flight", threads: int = 1):
                 if model in gmsh.model.list():
                     gmsh.model.setCurrent(model)
                     gmsh.model.remove()
+                if previous is not None and previous in gmsh.model.list():
+                    gmsh.model.setCurrent(previous)
             finally:
                 if owner:
                     gmsh.finalize()

@@ -31,13 +31,17 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
     (``grid.node_coordinates`` on the stored structured indices), so a morph
     equals a regeneration to rounding. The result's ``origin`` is "morphed".
 
-    It regenerates (``origin`` "regenerated", new topology) instead when the
-    receding edge drops or adds radial nodes (wear-through with a floor), when
-    a node's thickness would be non-positive, or when the morphed elements
-    break ``limits`` (positive Jacobian at every quadrature point, minimum
-    scaled Jacobian, maximum aspect ratio). With ``regenerate=False`` those
-    cases raise :class:`MeshError`. A regenerated mesh that still breaks the
-    limits raises :class:`MeshError`.
+    It regenerates (``origin`` "regenerated", new topology, ``build_with_spec``)
+    when the morph cannot keep the topology: the receding edge drops or adds
+    radial nodes (wear-through with a floor), or a kept node's thickness would
+    be non-positive (which the regeneration then reports). With
+    ``regenerate=False`` those cases raise :class:`MeshError`.
+
+    The morphed elements are checked against ``limits`` (positive Jacobian at
+    every quadrature point, minimum scaled Jacobian, maximum aspect ratio). A
+    breach with unchanged topology raises :class:`MeshError` at once: a
+    regeneration with the same parameters would place the very same nodes. A
+    regenerated mesh is checked against the same limits.
     """
     hf = fm.hardfacing_thickness_m if hardfacing_thickness_m is KEEP else hardfacing_thickness_m
     if (hf is None) != (fm.hardfacing_thickness_m is None):
@@ -69,8 +73,11 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
                              hardfacing_thickness_m=hf, origin="morphed")
             out.__dict__["quality"] = q
             return out
-        reason = (f"morphed quality min scaled Jacobian {q.min_scaled_jacobian:.3g}, "
-                  f"max aspect ratio {q.max_aspect_ratio:.3g} beyond the limits {limits}")
+        # same spec and profile regenerate the very same nodes: nothing to gain from Gmsh
+        raise MeshError(
+            f"mesh quality: min scaled Jacobian = {q.min_scaled_jacobian:.3g}, max aspect ratio = "
+            f"{q.max_aspect_ratio:.3g}: allowed >= {limits.min_scaled_jacobian:g} and "
+            f"<= {limits.max_aspect_ratio:g} (refine radially or circumferentially, or use fewer layers)")
     if not regenerate:
         raise MeshError(f"morph: {reason}; allowed only with regenerate=True")
     new = build_with_spec(geom, new_profile, spec, hf, origin="regenerated")

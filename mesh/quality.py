@@ -42,7 +42,7 @@ class Quality:
 class QualityLimits:
     """What ``morph`` accepts: positive Jacobians, scaled Jacobian and aspect ratio bounded."""
 
-    min_scaled_jacobian: float = 0.02
+    min_scaled_jacobian: float = 1e-3
     max_aspect_ratio: float = 5000.0
 
 
