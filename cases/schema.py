@@ -139,6 +139,25 @@ KEYS: dict[str, Key] = {
            doc="extent in turns when mesh.sector_deg is not given"),
         _k("mesh.thickness_floor_m", float, optional=True, lo=0.0, hi=0.05, lo_open=True,
            doc="a worn edge thinner than this is cut off (wear-through)"),
+        # ---- loads on the flight (issue 4; fem.Loads, docs/fem.md) ------------------
+        _k("loads.uniform_pressure_pa", float, optional=True, lo=0.0, hi=1e8, lo_open=True,
+           doc="verification: a uniform normal pressure on the carrying face replaces the wear traction"),
+        _k("loads.load_factor", float, 1.0, lo=0.0, hi=100.0, lo_open=True,
+           doc="design load case: every operating load times this factor"),
+        _k("loads.drive_torque_nm", float, optional=True, lo=0.0, hi=1e7, lo_open=True,
+           doc="design load from the drive torque: traction scaled so one turn resists torque * pitch / length"),
+        _k("loads.centrifugal", bool, True, doc="include the flight's own rho omega^2 r"),
+        _k("loads.gravity", bool, True, doc="include the flight's own weight"),
+        # ---- finite-element model (issue 4; fem.solve) -----------------------------
+        _k("fem.element", str, "HexS2", choices=("HexS2", "Hex2", "TetP2"),
+           doc="quadratic elements only: linear tetrahedra lock (14 % stiff)"),
+        _k("fem.model", str, "sector", choices=("sector", "turn", "turns", "plate"),
+           doc="helical-periodic sector, translation-periodic turn, fem.turns open turns, closed-form plate"),
+        _k("fem.turns", int, 3, lo=1, hi=100, doc="number of open-ended turns for fem.model = 'turns'"),
+        _k("fem.sector_deg", float, 2.0, lo=0.0, hi=360.0, lo_open=True,
+           doc="angle of the helical-periodic sector"),
+        _k("fem.solver", str, "auto", choices=("auto", "pardiso", "cholmod", "scipy"),
+           doc="auto: pypardiso if installed, then scikit-sparse CHOLMOD, else scipy SuperLU"),
     )
 }
 
