@@ -17,6 +17,8 @@ from .grid import (BuildSpec, hex_connectivity, layer_heights, node_coordinates,
 KINDS = ("hex", "tet")
 ENGINES = ("gmsh", "numpy")
 MAX_EXTENT_DEG = 360.0 * 1000
+#: Largest circumferential element angle accepted (a chord of 90 degrees is no helicoid).
+MAX_ELEMENT_DEG = 90.0
 
 #: Kuhn split of a hexahedron (skfem corner numbering, see grid.HEX_CORNERS) into six
 #: positively oriented tetrahedra along the (0,0,0)-(1,1,1) diagonal. Every face is cut
@@ -82,6 +84,12 @@ def make_spec(geom: FlightGeometry, profile: ThicknessProfile, *, extent_deg, tu
         raise bad("ThicknessProfile.radius_m", (float(profile.radius_m[0]), float(profile.radius_m[-1])),
                   f"samples spanning [{ri:g}, {ra:g}] m")
     extent = math.radians(extent_deg)
+    if circumferential_elements is not None and not isinstance(circumferential_elements, bool) \
+            and isinstance(circumferential_elements, (int, np.integer)) and circumferential_elements >= 1 \
+            and extent_deg / circumferential_elements > MAX_ELEMENT_DEG:
+        need = math.ceil(extent_deg / MAX_ELEMENT_DEG)
+        raise bad("circumferential_elements", circumferential_elements,
+                  f"[{need}, inf) for extent_deg = {extent_deg:g} (at most {MAX_ELEMENT_DEG:g} deg per element)")
     if extent_deg > 360.0 + 1e-9:
         if geom.pitch_m == 0.0:
             raise bad("extent_deg", extent_deg, "(0, 360] when pitch_m = 0 (flat turns would overlap)")

@@ -9,8 +9,10 @@ node at z = (1 - v) bottom + v top, which is the parameterisation of ``grid``.
 ``geo.twist`` needs angles strictly below pi (stack-notes), so the extrusion is
 chained in chunks of at most 120 degrees, each with a whole number of
 element layers. With pitch 0 Gmsh merges the end face of a full turn into its
-start face (stack-notes); the model is then built with an auxiliary lead and
-the structured indices are recovered before the real (flat) positions are set.
+start face (stack-notes), also when the pitch is merely tiny; below a pitch of
+twice the thickness the model is therefore built with an auxiliary lead (4 t
+per turn) and the structured indices are recovered before the real positions
+are set.
 
 Gmsh gives the topology (which nodes form each hexahedron, the node numbering);
 each node's structured index (i, j, k) is recovered from its coordinates and
@@ -104,8 +106,9 @@ def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heig
     s = geom.sign
     c = geom.lead_per_rad_m
     t_max = float(heights[:, -1].max())
-    # pitch 0: an auxiliary lead keeps a full turn's end face off its start face (Gmsh merges them)
-    c_build = c if c > 0 else max(4.0 * t_max, 1e-3) / (2.0 * math.pi)
+    # pitch -> 0: Gmsh glues a full turn's end face onto its start face, and below H = 2 t the
+    # axial recovery of theta is ambiguous; build with an auxiliary lead of 4 t_max per turn then
+    c_build = c if c * 2.0 * math.pi >= 2.0 * t_max else 4.0 * t_max / (2.0 * math.pi)
     tags, p, hexes = _build(geom, spec, radii, heights, s * c_build)
     used = np.unique(hexes)
     pos = np.full(int(tags.max()) + 1, -1, dtype=np.int64)

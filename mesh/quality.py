@@ -40,9 +40,17 @@ class Quality:
 
 @dataclass(frozen=True)
 class QualityLimits:
-    """What ``morph`` accepts: positive Jacobians, scaled Jacobian and aspect ratio bounded."""
+    """What ``morph`` accepts: positive Jacobians, scaled Jacobian and aspect ratio bounded.
 
-    min_scaled_jacobian: float = 1e-3
+    The scaled-Jacobian floor catches inverted and collapsing elements. It is
+    low because the tetrahedra of a split thin-plate hexahedron are slivers by
+    construction (their scaled Jacobian is about the layer height over the
+    radial element width, 1e-4 for a 0.2 mm plate); hexahedra of the helicoid
+    stay near n_z^2 >= 0.02 over the supported ranges. Anisotropy is bounded by
+    the aspect ratio instead.
+    """
+
+    min_scaled_jacobian: float = 1e-5
     max_aspect_ratio: float = 5000.0
 
 

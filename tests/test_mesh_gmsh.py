@@ -69,6 +69,16 @@ def test_pitch_zero_trap_merges_end_faces_and_the_builder_avoids_it():
     assert face_area_m2(fm, "carrying") == pytest.approx(math.pi * (RA**2 - RI**2), rel=1e-3)
 
 
+@pytest.mark.parametrize("pitch", [1e-9, 1e-4, 0.004])
+def test_pitch_tending_to_zero_keeps_the_ring_cut(pitch):
+    """Below Gmsh's tolerance and below twice the thickness: still a cut ring with all its nodes."""
+    fm = build_flight(FlightGeometry(RI, RA, pitch), ThicknessProfile.constant(T), turns=1, radial_elements=4)
+    s, e = fm.periodic_pairs()
+    assert fm.mesh.p.shape[1] == 5 * 121 * 3 and np.intersect1d(s, e).size == 0
+    np.testing.assert_allclose(fm.mesh.p[2, e] - fm.mesh.p[2, s], pitch, rtol=1e-6, atol=1e-15)
+    assert mesh_volume_m3(fm) == pytest.approx(math.pi * T * (RA**2 - RI**2), rel=1e-3)
+
+
 def test_session_finalises_even_on_error_and_respects_a_callers_gmsh():
     assert not gmsh.isInitialized()
     with pytest.raises(ZeroDivisionError):
