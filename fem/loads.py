@@ -98,3 +98,33 @@ def body_load(basis, loads: Loads, density_kg_per_m3: float) -> np.ndarray | Non
     phi = np.stack([np.asarray(basis.basis[a][0]) for a in range(basis.Nbfun)])
     fe = np.einsum("aeq,ieq,eq->eai", phi, b, basis.dx)
     return fe.reshape(fe.shape[0], -1)
+
+
+def resisting_torque_per_turn_nm(traction: Traction, inner_radius_m: float, outer_radius_m: float,
+                                 pitch_m: float, points: int = 64) -> float:
+    """Axial torque the carrying-face traction of one full turn exerts against the rotation.
+
+    On the face z = s c theta + t (c = H / 2 pi) the normal pressure contributes
+    p c r dr dtheta and the helix-tangent friction tau r^2 dr dtheta to the moment about
+    the axis (tests/test_fem_loads.py checks both against the assembled load vector), so
+    T_turn = 2 pi int_{r_i}^{r_a} (p c r + tau r^2) dr, by Gauss-Legendre quadrature.
+    """
+    x, w = np.polynomial.legendre.leggauss(points)
+    r = 0.5 * (outer_radius_m - inner_radius_m) * (x + 1.0) + inner_radius_m
+    p, tau = traction(r)
+    c = pitch_m / (2.0 * math.pi)
+    integrand = np.asarray(p) * c * r + np.asarray(tau) * r**2
+    return float(2.0 * math.pi * 0.5 * (outer_radius_m - inner_radius_m) * np.dot(w, integrand))
+
+
+def drive_torque_factor(drive_torque_nm: float, length_m: float, traction: Traction,
+                        inner_radius_m: float, outer_radius_m: float, pitch_m: float) -> float:
+    """Design load factor from the drive torque: the screw of length L has L / H turns, and
+    the design case lets each turn resist T_drive H / L with the operating traction's shape:
+    factor = T_drive H / (L T_turn). Conservative when the drive torque also covers losses
+    elsewhere (bearings, the intake), which a rated motor torque does."""
+    t_turn = resisting_torque_per_turn_nm(traction, inner_radius_m, outer_radius_m, pitch_m)
+    if not t_turn > 0.0:
+        raise out_of_range("loads.drive_torque_nm", drive_torque_nm,
+                           "only with an operating traction that resists the rotation (torque per turn > 0)")
+    return drive_torque_nm * pitch_m / (length_m * t_turn)

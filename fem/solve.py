@@ -176,6 +176,21 @@ def _angles(x: np.ndarray, start_rad: float, pitch_m: float, s: float, t_mid: fl
     return th
 
 
+def load_vector(flight_mesh, basis, spec: ElementSpec, material: Material, loads: Loads):
+    """Global load vector (3 N,), element body loads (or None), carrying-face loads and their basis."""
+    mesh = flight_mesh.mesh
+    g = flight_mesh.geometry
+    edofs = assembly.vector_dofs(basis.element_dofs)
+    f = np.zeros(3 * basis.N)
+    fe_body = body_load(basis, loads, material.density_kg_per_m3)
+    if fe_body is not None:
+        np.add.at(f, edofs.ravel(), fe_body.ravel())
+    fb = FacetBasis(mesh, spec.make(), facets=mesh.boundaries["carrying"], intorder=spec.intorder)
+    fe_face = facet_load(fb, loads, g.pitch_m, g.handedness)
+    np.add.at(f, assembly.vector_dofs(fb.element_dofs).ravel(), fe_face.ravel())
+    return f, fe_body, fe_face, fb
+
+
 def solve(flight_mesh, material: Material, loads: Loads, ends: str = "helical",
           element: str = "HexS2", solver: str = "auto") -> StressResult:
     """Solve linear elasticity on ``flight_mesh`` clamped at ``shaft``, ``outer`` free.
@@ -198,14 +213,7 @@ def solve(flight_mesh, material: Material, loads: Loads, ends: str = "helical",
     sec["topology"] = t2 - t1
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
     k = assembly.stiffness(basis, topo.edofs, topo.pattern, lam, mu)
-    f = np.zeros(3 * topo.n_scalar)
-    fe_body = body_load(basis, loads, material.density_kg_per_m3)
-    if fe_body is not None:
-        np.add.at(f, topo.edofs.ravel(), fe_body.ravel())
-    fb = FacetBasis(mesh, spec.make(), facets=mesh.boundaries["carrying"], intorder=spec.intorder)
-    fe_face = facet_load(fb, loads, g.pitch_m, g.handedness)
-    face_dofs = assembly.vector_dofs(fb.element_dofs)
-    np.add.at(f, face_dofs.ravel(), fe_face.ravel())
+    f, fe_body, fe_face, fb = load_vector(flight_mesh, basis, spec, material, loads)
     t3 = time.perf_counter()
     sec["assembly"] = (t1 - t0) + (t3 - t2)
 

@@ -144,3 +144,14 @@ def test_bad_loads_are_user_errors(field, kw):
     with pytest.raises(fem.FemError, match=field):
         Loads(**kw)
     assert fem.FemError.user_error is True
+
+
+def test_resisting_torque_per_turn_matches_assembled_moment():
+    """The closed-form torque integral against the moment of the assembled load vector, full turn."""
+    from fem.loads import resisting_torque_per_turn_nm, drive_torque_factor
+    sm = sector(pitch=H, t=T, extent_deg=360.0, nr=12, nc=120, nl=1)
+    trac = lambda r: (2e3 + 3e4 * (r - RI), 800.0 * r / RA)  # noqa: E731
+    _, mz = _face_forces(sm, Loads(traction=trac))
+    t_turn = resisting_torque_per_turn_nm(trac, RI, RA, H)
+    assert mz == pytest.approx(t_turn, rel=2e-3)  # right-handed: resisting torque is +z
+    assert drive_torque_factor(10 * t_turn, 3.0, trac, RI, RA, H) == pytest.approx(10 * H / 3.0)

@@ -1,0 +1,138 @@
+"""Export the solved model as a CalculiX / Abaqus input deck (``.inp``).
+
+Nodes are the DOF locations of the quadratic element (vertices and edge midpoints),
+elements C3D20 on hexahedra (HexS2 and Hex2 models; the 27-node element has no
+CalculiX counterpart, so its face and body centre nodes are dropped) and C3D10 on
+tetrahedra. Written: material (*ELASTIC, *DENSITY), the clamp at the shaft (*BOUNDARY),
+periodic ends as *EQUATION (u_end - R u_start = 0), and every load as its consistent
+nodal forces (*CLOAD: the traction, centrifugal and gravity loads integrated with the
+element's own shape functions, which C3D20 / C3D10 share). An engineer can re-solve the
+deck in their own FE code and compare.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from skfem import Basis, MeshHex
+
+from .constraints import match_periodic, rotation_z
+from .elements import ELEMENTS, element_spec
+from .errors import FemError
+from .loads import Loads
+from .material import Material
+
+# Abaqus reference coordinates (unit cube / unit tetrahedron) of the nodes, in order.
+_C3D20_CORNERS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
+                           [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+_C3D20_EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
+                (0, 4), (1, 5), (2, 6), (3, 7)]
+_C3D10_CORNERS = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+_C3D10_EDGES = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]
+
+
+def _reference_nodes(corners, edges):
+    mids = np.array([(corners[a] + corners[b]) / 2 for a, b in edges])
+    return np.vstack([corners, mids])
+
+
+def _permutation(ref_abaqus: np.ndarray, ref_skfem: np.ndarray) -> np.ndarray:
+    """perm[i] = local skfem DOF at Abaqus node i (matched by reference coordinates)."""
+    d = np.linalg.norm(ref_abaqus[:, None, :] - ref_skfem[None, :, :], axis=2)
+    perm = np.argmin(d, axis=1)
+    if not np.allclose(d[np.arange(len(perm)), perm], 0):  # pragma: no cover - element change
+        raise RuntimeError("reference nodes do not match")
+    return perm
+
+
+def connectivity(basis, hexes: bool) -> np.ndarray:
+    """Abaqus-ordered node indices (0-based scalar DOFs) per element, positive volume."""
+    if hexes:
+        ref = _reference_nodes(_C3D20_CORNERS, _C3D20_EDGES)
+        mirror = ref.copy()
+        mirror[:, [0, 1]] = mirror[:, [1, 0]]  # swap xi and eta: the other orientation
+        sk = ELEMENTS["HexS2"].make().doflocs
+    else:
+        ref = _reference_nodes(_C3D10_CORNERS, _C3D10_EDGES)
+        mirror = ref.copy()
+        mirror[:, [0, 1]] = mirror[:, [1, 0]]
+        sk = ELEMENTS["TetP2"].make().doflocs
+    p1, p2 = _permutation(ref, sk), _permutation(mirror, sk)
+    ed = basis.element_dofs.T  # (nel, nloc)
+    c1, c2 = ed[:, p1], ed[:, p2]
+    x = basis.doflocs
+    if hexes:
+        a, b, c = (x[:, c1[:, i]] - x[:, c1[:, 0]] for i in (1, 3, 4))
+    else:
+        a, b, c = (x[:, c1[:, i]] - x[:, c1[:, 0]] for i in (1, 2, 3))
+    vol = np.einsum("ie,ie->e", a, np.cross(b.T, c.T).T)
+    return np.where((vol > 0)[:, None], c1, c2)
+
+
+def write_inp(path: str | Path, flight_mesh, material: Material, loads: Loads,
+              element: str = "HexS2", ends: str = "open") -> dict:
+    """Write the deck; return counts and the total load (N) for checking."""
+    from .solve import ENDS, load_vector
+    spec = element_spec(element)
+    if ends not in ENDS:
+        raise FemError(f"fem.ends = {ends!r}: allowed one of " + ", ".join(repr(e) for e in ENDS))
+    mesh = flight_mesh.mesh
+    hexes = isinstance(mesh, MeshHex)
+    quad = element_spec("HexS2" if hexes else "TetP2")  # the exported element's own space
+    basis = Basis(mesh, quad.make(), intorder=quad.intorder)
+    f, _, _, _ = load_vector(flight_mesh, basis, quad, material, loads)
+    conn = connectivity(basis, hexes) + 1
+    x = basis.doflocs
+    shaft = basis.get_dofs(mesh.boundaries["shaft"]).all()
+    eqs = []
+    if ends != "open":
+        g = flight_mesh.geometry
+        start = basis.get_dofs(mesh.boundaries["start"]).all()
+        end = basis.get_dofs(mesh.boundaries["end"]).all()
+        s = 1.0 if g.handedness == "right" else -1.0
+        ext = float(flight_mesh.extent_rad)
+        slaves = match_periodic(x, start, end, ext, s * g.pitch_m * ext / (2 * math.pi),
+                                1e-6 * float(np.ptp(mesh.p, axis=1).max()))
+        clamped = np.zeros(basis.N, dtype=bool)
+        clamped[shaft] = True
+        both = clamped[start] | clamped[slaves]
+        clamped[slaves[both]] = True
+        shaft = np.flatnonzero(clamped)
+        eqs = list(zip(start[~both], slaves[~both]))
+        rot = rotation_z(ext)
+    lines = ["*HEADING", f"flightlife fem export: {spec.name} model as {quad.inp_type}, ends {ends}, SI units",
+             "*NODE, NSET=NALL"]
+    lines += [f"{i + 1}, {x[0, i]:.12e}, {x[1, i]:.12e}, {x[2, i]:.12e}" for i in range(basis.N)]
+    lines.append(f"*ELEMENT, TYPE={quad.inp_type}, ELSET=FLIGHT")
+    per_line = 15
+    for e in range(conn.shape[0]):
+        ids = [str(e + 1)] + [str(v) for v in conn[e]]
+        first, rest = ids[:per_line + 1], ids[per_line + 1:]
+        lines.append(", ".join(first) + ("," if rest else ""))
+        if rest:
+            lines.append(", ".join(rest))
+    lines += ["*MATERIAL, NAME=STEEL", "*ELASTIC",
+              f"{material.youngs_modulus_pa:.6e}, {material.poisson_ratio:.6f}",
+              "*DENSITY", f"{material.density_kg_per_m3:.6e}",
+              "*SOLID SECTION, ELSET=FLIGHT, MATERIAL=STEEL", "*NSET, NSET=SHAFT"]
+    ids = [str(i + 1) for i in shaft]
+    lines += [", ".join(ids[i:i + 16]) for i in range(0, len(ids), 16)]
+    lines += ["*BOUNDARY", "SHAFT, 1, 3, 0.0"]
+    if eqs:
+        lines.append("*EQUATION")
+        for m_, s_ in eqs:
+            for i in range(3):
+                terms = [(s_ + 1, i + 1, 1.0)] + [(m_ + 1, j + 1, -rot[i, j]) for j in range(3)
+                                                  if abs(rot[i, j]) > 1e-15]
+                lines.append(str(len(terms)))
+                lines.append(", ".join(f"{n}, {d}, {c:.15e}" for n, d, c in terms))
+    lines += ["*STEP", "*STATIC", "*CLOAD"]
+    ff = f.reshape(-1, 3)
+    nz = np.nonzero(np.abs(ff) > 0)
+    lines += [f"{n + 1}, {d + 1}, {ff[n, d]:.15e}" for n, d in zip(*nz)]
+    lines += ["*NODE FILE", "U", "*EL FILE", "S", "*NODE PRINT, NSET=SHAFT", "RF", "*END STEP", ""]
+    Path(path).write_text("\n".join(lines), encoding="ascii")
+    return {"nodes": int(basis.N), "elements": int(conn.shape[0]), "element_type": quad.inp_type,
+            "total_load_n": ff.sum(axis=0), "equations": 3 * len(eqs), "clamped_nodes": int(shaft.size)}
