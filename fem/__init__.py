@@ -19,7 +19,7 @@ from .loads import Loads
 from .material import Material
 from .plate import PlateResult, annular_plate, kirchhoff_coefficients
 from . import constraints
-from .solve import ENDS, StressResult, solve, topology
+from .analysis import ENDS, StressResult, solve, topology
 
 __all__ = ["ELEMENTS", "ENDS", "REFUSED", "FemError", "Loads", "Material", "PlateResult", "StressResult",
            "annular_plate", "element_spec", "kirchhoff_coefficients", "solve", "topology"]

@@ -74,7 +74,7 @@ def connectivity(basis, hexes: bool) -> np.ndarray:
 def write_inp(path: str | Path, flight_mesh, material: Material, loads: Loads,
               element: str = "HexS2", ends: str = "open") -> dict:
     """Write the deck; return counts and the total load (N) for checking."""
-    from .solve import ENDS, load_vector
+    from .analysis import ENDS, load_vector
     spec = element_spec(element)
     if ends not in ENDS:
         raise FemError(f"fem.ends = {ends!r}: allowed one of " + ", ".join(repr(e) for e in ENDS))

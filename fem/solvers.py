@@ -7,8 +7,10 @@ A model too large for the memory of this machine is refused before it is attempt
 
 from __future__ import annotations
 
+import glob
 import importlib.util
 import os
+import sys
 
 import numpy as np
 import scipy.sparse as sp
@@ -67,8 +69,14 @@ _PARDISO = []
 
 
 def _pardiso():
-    """One PyPardisoSolver per process: creating one looks up libmkl_rt (about 0.3 s)."""
+    """One PyPardisoSolver per process. Without PYPARDISO_MKL_RT, pypardiso finds libmkl_rt by a
+    recursive glob over sys.prefix, twice (its import makes a default solver): about 2 s here.
+    A non-recursive look in sys.prefix/lib finds the pip-installed library at once."""
     if not _PARDISO:
+        if "PYPARDISO_MKL_RT" not in os.environ:
+            found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
+            if found:
+                os.environ["PYPARDISO_MKL_RT"] = found[0]
         import pypardiso
         _PARDISO.append(pypardiso.PyPardisoSolver(mtype=2))  # real symmetric positive definite
     return _PARDISO[0]
