@@ -8,8 +8,10 @@ from .build import build_with_spec
 from .errors import MeshError
 from .flightmesh import FlightMesh
 from .geometry import ThicknessProfile
-from .grid import layer_heights, node_coordinates, radial_grid
-from .quality import QualityLimits, mesh_quality
+import numpy as np
+
+from .grid import layer_heights, node_coordinates, radial_grid, thetas
+from .quality import QualityLimits, hex_plan_terms, hex_quality_axial, mesh_quality
 
 KEEP = object()
 
@@ -61,17 +63,32 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
     except MeshError as exc:
         reason = str(exc)
     if not reason:
-        p = node_coordinates(geom, spec, radii, heights, fm.node_index)
+        same_plan = np.array_equal(radii, fm.radii_m)
+        if same_plan:  # only z moves: keep x, y and the planar parts of the Jacobians
+            i, j, k = fm.node_index
+            p = fm.mesh.p.copy()
+            p[2] = geom.sign * geom.lead_per_rad_m * thetas(spec)[j] + heights[i, k]
+        else:
+            p = node_coordinates(geom, spec, radii, heights, fm.node_index)
         m = replace(fm.mesh, doflocs=p)
         for name in _TOPOLOGY_CACHE:
             if name in fm.mesh.__dict__:
                 m.__dict__[name] = fm.mesh.__dict__[name]
-        q = mesh_quality(m)
+        terms = None
+        if m.t.shape[0] == 8 and same_plan:
+            terms = fm._cache.get("plan_terms")
+            if terms is None:
+                terms = fm._cache["plan_terms"] = hex_plan_terms(fm.mesh.p, fm.mesh.t)
+            q = hex_quality_axial(p[2], m.t, terms)
+        else:
+            q = mesh_quality(m)
         if _acceptable(q, limits):
             out = FlightMesh(mesh=m, geometry=geom, profile=new_profile, spec=spec, radii_m=radii,
                              node_index=fm.node_index, effective_outer_radius_m=r_eff,
                              hardfacing_thickness_m=hf, origin="morphed")
             out.__dict__["quality"] = q
+            if terms is not None:
+                out._cache["plan_terms"] = terms
             return out
         # same spec and profile regenerate the very same nodes: nothing to gain from Gmsh
         raise MeshError(
