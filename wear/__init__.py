@@ -1,4 +1,37 @@
 """The paper's wear physics in plain numpy: fill height, kinematics, traction, Archard wear.
 
 No mesh, no FEM: this package imports only numpy (and scipy for root finding).
+Docstrings cite the paper's equation numbers and the errata decision taken;
+docs/wear-model.md collects them.
+
+Main entry points
+- parameters: :class:`FlightGeometry`, :class:`Bulk`, :class:`OperatingPoint`,
+  :class:`DutySchedule`, :class:`Archard`, :class:`Layer`,
+  :class:`LayeredHardness`, :class:`Kinematics`, :class:`WearCase`
+- :func:`fill_height`, :func:`fill_case`, :func:`eq17_printed` (Eqs. 11-14, 17, Table 1)
+- :func:`helix_angle`, :func:`limit_speed`, :func:`critical_speed_rpm`, :func:`sliding_speed` (Eqs. 3-8)
+- :func:`carrying_face_traction`, :func:`traction_function` (Eqs. 9-10; the FEM load)
+- :func:`depth_rate`, :func:`average_rates`, :func:`axial_thinning_rate` (Eqs. 1-2, 15-16, 23)
+- :mod:`wear.evolution`: thickness profile in time, layers, duty schedule
 """
+
+from .archard import AverageRates, average_rates, axial_thinning_rate, depth_rate, wear_intensity
+from .fill import clip_radii, eq17_printed, fill_case, fill_case_q, fill_height, fill_parameter
+from .hardness import hrc_to_hv, hrc_to_pa, hv_to_pa, parse_hardness
+from .kinematics import (critical_omega, critical_radius, critical_speed_rpm, face_area_weight,
+                         face_normal_z, helix_angle, limit_speed, sliding_speed)
+from .params import (G, Archard, Bulk, DutySchedule, FlightGeometry, InputError, Kinematics, Layer,
+                     LayeredHardness, OperatingPoint, WearCase)
+from .traction import (EMPTY, SLIDING, STATIC, BulkMotion, Traction, bulk_motion, carrying_face_traction,
+                       ring_bulk_omega, ring_critical_rpm, traction_function)
+
+__all__ = [
+    "G", "Archard", "AverageRates", "Bulk", "BulkMotion", "DutySchedule", "EMPTY", "FlightGeometry",
+    "InputError", "Kinematics", "Layer", "LayeredHardness", "OperatingPoint", "SLIDING", "STATIC",
+    "Traction", "WearCase", "average_rates", "axial_thinning_rate", "bulk_motion",
+    "carrying_face_traction", "clip_radii", "critical_omega", "critical_radius", "critical_speed_rpm",
+    "depth_rate", "eq17_printed", "face_area_weight", "face_normal_z", "fill_case", "fill_case_q",
+    "fill_height", "fill_parameter", "helix_angle", "hrc_to_hv", "hrc_to_pa", "hv_to_pa",
+    "limit_speed", "parse_hardness", "ring_bulk_omega", "ring_critical_rpm", "sliding_speed",
+    "traction_function", "wear_intensity",
+]

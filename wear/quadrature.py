@@ -1,0 +1,25 @@
+"""Radial quadrature that respects the kinks of the integrands.
+
+The wear integrands are smooth between a few known radii (where the clipped
+free surface touches 0 or H, where the sliding starts); Gauss-Legendre on
+panels between those breakpoints integrates them to near machine precision.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_X, _W = np.polynomial.legendre.leggauss(10)
+
+
+def radial_nodes(a: float, b: float, breaks=(), panels: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights on [a, b], with panel edges at every break strictly inside."""
+    edges = sorted({a, b, *[x for x in breaks if a < x < b]})
+    nodes, weights = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        e = np.linspace(lo, hi, panels + 1)
+        half = 0.5 * np.diff(e)
+        mid = 0.5 * (e[:-1] + e[1:])
+        nodes.append((mid[:, None] + half[:, None] * _X[None, :]).ravel())
+        weights.append((half[:, None] * _W[None, :]).ravel())
+    return np.concatenate(nodes), np.concatenate(weights)
