@@ -47,6 +47,36 @@ def test_twist_chunks_stay_below_pi():
         twist_chunks(1, math.radians(190.0))
 
 
+def _unlayered_twist_volume(total_deg: float, pieces: int) -> float:
+    """Volume of Gmsh's free tetrahedral mesh of the rectangular section twisted in ``pieces`` twists."""
+    ang = math.radians(total_deg) / pieces
+    with gmsh_session() as g:
+        geo = g.model.geo
+        p = [geo.addPoint(RI, 0, 0), geo.addPoint(RA, 0, 0), geo.addPoint(RA, 0, T), geo.addPoint(RI, 0, T)]
+        cur = [(2, geo.addPlaneSurface([geo.addCurveLoop([geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)])]))]
+        for _ in range(pieces):
+            cur = [geo.twist(cur, 0, 0, 0, 0, 0, 0.15 * ang / (2 * math.pi), 0, 0, 1, ang)[0]]
+        geo.synchronize()
+        g.option.setNumber("Mesh.MeshSizeMax", 0.006)
+        g.model.mesh.generate(3)
+        _, en = g.model.mesh.getElementsByType(4)
+        tags, xyz, _ = g.model.mesh.getNodes()
+        pos = np.zeros(int(tags.max()) + 1, dtype=int)
+        pos[tags.astype(int)] = np.arange(tags.size)
+        x = xyz.reshape(-1, 3)[pos[en.astype(int)].reshape(-1, 4)]
+        e1, e2, e3 = x[:, 1] - x[:, 0], x[:, 2] - x[:, 0], x[:, 3] - x[:, 0]
+        return float(np.abs(np.einsum("ij,ij->i", e1, np.cross(e2, e3))).sum() / 6)
+
+
+def test_twist_trap_beyond_pi_breaks_the_solid_and_chaining_fixes_it():
+    """The trap itself (Gmsh 4.15): one geo.twist of 270 deg gives a wrong solid; three of 90 deg do not."""
+    ref = math.radians(270.0) * T * (RA**2 - RI**2) / 2
+    assert abs(_unlayered_twist_volume(270.0, 1) / ref - 1) > 0.01
+    assert abs(_unlayered_twist_volume(270.0, 3) / ref - 1) < 0.005
+    fm = build_flight(FlightGeometry(RI, RA, 0.15), ThicknessProfile.constant(T), extent_deg=270.0)
+    assert mesh_volume_m3(fm) == pytest.approx(ref, rel=1e-3)
+
+
 def test_pitch_zero_trap_merges_end_faces_and_the_builder_avoids_it():
     geom = FlightGeometry(RI, RA, 0.0)
     prof = ThicknessProfile.constant(T)
