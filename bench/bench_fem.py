@@ -95,15 +95,16 @@ def bench_phases():
 
 
 def bench_accuracy():
-    ref_fm = build_flight(GEOM, PROF, extent_deg=1.0, kind="hex", radial_elements=64,
-                          circumferential_elements=1, thickness_layers=12, radial_grading=1.2)
+    ref_fm = build_flight(GEOM, PROF, extent_deg=1.0, kind="hex", radial_elements=80,
+                          circumferential_elements=1, thickness_layers=16, radial_grading=1.2 ** (10 / 80))
     ref, _ = _solve(ref_fm, "helical", "HexS2")
-    emit(bench="accuracy_reference", model="sector", element="HexS2", radial=64, layers=12, dofs=ref.dofs,
+    emit(bench="accuracy_reference", model="sector", element="HexS2", radial=80, layers=16, dofs=ref.dofs,
          tip_deflection_m=ref.tip_deflection_m, weld_stress_pa=ref.weld_stress_pa)
     for element, kind in (("HexS2", "hex"), ("Hex2", "hex"), ("TetP2", "tet")):
         for nr, nl in ((5, 1), (10, 2), (20, 4), (40, 8)):
             fm = build_flight(GEOM, PROF, extent_deg=1.0, kind=kind, radial_elements=nr,
-                              circumferential_elements=1, thickness_layers=nl, radial_grading=1.2)
+                              circumferential_elements=1, thickness_layers=nl,
+                              radial_grading=1.2 ** (10 / nr))
             _solve(fm, "helical", element)
             r, wall = _solve(fm, "helical", element)
             emit(bench="accuracy", model="sector", element=element, radial=nr, layers=nl, dofs=r.dofs,

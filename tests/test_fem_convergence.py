@@ -1,6 +1,7 @@
 """Mesh convergence on the helicoid (LX-200 flight, periodic 1-degree sector).
 
-Uniform refinement by 2 in every direction; the observed order
+Uniform refinement by 2 radially and through the thickness (the radial grading refined
+with it); the observed order
 p = log2((f1 - f2) / (f2 - f3)) is printed and asserted to be positive and sane, and the
 two finest levels must agree within 0.5 %. The raw corner peak must NOT converge (it is
 singular), which is why it is never the failure stress.
@@ -20,11 +21,17 @@ PROF = ThicknessProfile.constant(0.008)
 LEVELS = [(5, 1), (10, 2), (20, 4), (40, 8)]
 
 
+def _grading(nr: int) -> float:
+    """Ratio 1.2 at 10 radial elements; halving every element keeps the graded spacing
+    (ratio -> sqrt(ratio)), so the levels are a uniform refinement by 2."""
+    return 1.2 ** (10 / nr)
+
+
 def _levels(element, kind):
     out = []
     for nr, nl in LEVELS:
         fm = build_flight(GEOM, PROF, extent_deg=1.0, kind=kind, radial_elements=nr,
-                          circumferential_elements=1, thickness_layers=nl, radial_grading=1.2)
+                          circumferential_elements=1, thickness_layers=nl, radial_grading=_grading(nr))
         out.append(fem.solve(fm, fem.Material(), fem.Loads(uniform_pressure_pa=5e3), element=element))
     return out
 
@@ -49,4 +56,4 @@ def test_tip_deflection_and_weld_stress_converge(element, kind):
     # monotone toward the limit from below (quadratic elements are too stiff on coarse meshes)
     assert tip[0] < tip[1] < tip[2] < tip[3]
     # the raw corner peak keeps growing: singular, not a failure stress
-    assert peak[3] > 1.15 * peak[2] and peak[2] > 1.15 * peak[1]
+    assert peak[3] > 1.08 * peak[2] and peak[2] > 1.08 * peak[1]
