@@ -93,9 +93,7 @@ def make_spec(geom: FlightGeometry, profile: ThicknessProfile, *, extent_deg, tu
     if extent_deg > 360.0 + 1e-9:
         if geom.pitch_m == 0.0:
             raise bad("extent_deg", extent_deg, "(0, 360] when pitch_m = 0 (flat turns would overlap)")
-        tmax = float(np.max(profile(np.linspace(ri, ra, 64)))) if not profile.is_constant \
-            else float(profile.thickness_m[0])
-        tmax = max(tmax, float(np.max(profile.thickness_m)) if (profile.radius_m.size > 1) else tmax)
+        tmax = float(profile.thickness_m.max())  # the linear interpolant peaks at a sample
         if tmax >= geom.pitch_m:
             raise bad("thickness_m", tmax, f"(0, {geom.pitch_m:g}) below the pitch when the flight has"
                       " more than one turn (turns would overlap)")

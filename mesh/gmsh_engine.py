@@ -28,7 +28,7 @@ import numpy as np
 
 from .errors import MeshError
 from .geometry import FlightGeometry
-from .grid import HEX_CORNERS, BuildSpec, node_coordinates, thetas
+from .grid import HEX_CORNERS, BuildSpec, node_coordinates
 from .gmsh_session import gmsh_session
 
 #: Largest angle of one chained twist (geo.twist needs < pi).
@@ -89,11 +89,8 @@ def _build(geom, spec, radii, heights, lead):
             a = n * dth
             out = g.model.geo.twist(current, 0, 0, 0, 0, 0, lead * a, 0, 0, 1, a, numElements=[n], recombine=True)
             # for each input surface: [top surface, volume, lateral surfaces...]
-            tops, idx = [], 0
             per = len(out) // len(current)
-            for m in range(len(current)):
-                tops.append(out[m * per])
-            current = tops
+            current = [out[m * per] for m in range(len(current))]
         g.model.geo.synchronize()
         g.model.mesh.generate(3)
         tags, xyz, _ = g.model.mesh.getNodes()
@@ -110,6 +107,9 @@ def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heig
     # axial recovery of theta is ambiguous; build with an auxiliary lead of 4 t_max per turn then
     c_build = c if c * 2.0 * math.pi >= 2.0 * t_max else 4.0 * t_max / (2.0 * math.pi)
     tags, p, hexes = _build(geom, spec, radii, heights, s * c_build)
+    expected = (radii.size - 1) * spec.circumferential_elements * spec.layers
+    if hexes.shape[1] != expected:
+        raise RuntimeError(f"gmsh engine: {hexes.shape[1]} hexahedra, expected {expected} (recombination failed)")
     used = np.unique(hexes)
     pos = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
     pos[tags.astype(np.int64)] = np.arange(tags.size)
@@ -122,7 +122,6 @@ def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heig
     t_node = heights[i, -1]
     theta_mid = s * (p[2] - 0.5 * t_node) / c_build
     theta = phi + 2.0 * math.pi * np.round((theta_mid - phi) / (2.0 * math.pi))
-    th = thetas(spec)
     j = np.rint((theta - spec.start_rad) / (spec.extent_rad / spec.circumferential_elements)).astype(np.int64)
     h = p[2] - s * c_build * theta
     k = np.argmin(np.abs(heights[i] - h[:, None]), axis=1)

@@ -88,7 +88,7 @@ def radial_grid(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile
     return np.concatenate((kept, [re])), re
 
 
-def _thickness_at(value, r: np.ndarray, name: str) -> np.ndarray:
+def _thickness_at(value, r: np.ndarray) -> np.ndarray:
     if isinstance(value, ThicknessProfile):
         return value(r)
     return np.full(r.shape, float(value))
@@ -105,7 +105,7 @@ def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfi
             f"(set thickness_floor_m to drop a worn-through edge)")
     nb, nh = spec.thickness_layers, spec.hardfacing_layers
     if nh:
-        h = _thickness_at(hardfacing, radii, "hardfacing_thickness_m")
+        h = _thickness_at(hardfacing, radii)
         if np.any(h <= 0) or np.any(h >= t):
             k = int(np.argmax((h <= 0) | (h >= t)))
             raise MeshError(
