@@ -24,7 +24,8 @@ def flights(draw):
     # worn: t (1 - d x^p), x = (r - ri) / (ra - ri); d > 1 wears through at the edge
     d = draw(st.floats(0.0, 1.5))
     power = draw(st.floats(1.0, 4.0))
-    return ra, ri, pitch, t, extent, hand, kind, d, power
+    start = draw(st.floats(-720.0, 720.0))
+    return ra, ri, pitch, t, extent, hand, kind, d, power, start
 
 
 def _check(fm, extent_rad):
@@ -47,7 +48,7 @@ def _check(fm, extent_rad):
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(flights())
 def test_every_mesh_is_valid_and_tagged(params):
-    ra, ri, pitch, t, extent, hand, kind, d, power = params
+    ra, ri, pitch, t, extent, hand, kind, d, power, start = params
     geom = FlightGeometry(ri, ra, pitch, hand)
     r = np.linspace(ri, ra, 65)
     worn = ThicknessProfile(r, np.clip(t * (1 - d * ((r - ri) / (ra - ri)) ** power), 0.0, None))
@@ -57,12 +58,20 @@ def test_every_mesh_is_valid_and_tagged(params):
     w0 = (0.2 / (1.2**n_rad - 1))  # first element as a fraction of the width
     if x_edge <= w0:
         return  # worn to less than one element: the clear error is tested elsewhere
-    new = build_flight(geom, ThicknessProfile.constant(t), extent_deg=extent, kind=kind, radial_elements=n_rad,
-                       thickness_floor_m=floor)
+    new = build_flight(geom, ThicknessProfile.constant(t), extent_deg=extent, start_deg=start, kind=kind,
+                       radial_elements=n_rad, thickness_floor_m=floor)
+    s, e = new.periodic_pairs()
+    assert np.abs(new.helical_map(new.mesh.p[:, s]) - new.mesh.p[:, e]).max() <= 1e-12
     _check(new, math.radians(extent))
+    # the underside starts on the helicoid at the start angle: z = s c theta_0
+    under = np.unique(new.mesh.facets[:, new.mesh.boundaries["underside"]])
+    th0 = new.node_index[1][under] == 0
+    z0 = (1 if hand == "right" else -1) * pitch * math.radians(start) / (2 * math.pi)
+    np.testing.assert_allclose(new.mesh.p[2, under[th0]], z0, atol=1e-12)
     fm = morph(new, worn)
     _check(fm, math.radians(extent))
     assert fm.effective_outer_radius_m <= ra
     if fm.origin == "morphed":
-        regen = build_flight(geom, worn, extent_deg=extent, kind=kind, radial_elements=n_rad, thickness_floor_m=floor)
+        regen = build_flight(geom, worn, extent_deg=extent, start_deg=start, kind=kind, radial_elements=n_rad,
+                             thickness_floor_m=floor)
         assert np.abs(fm.mesh.p - regen.mesh.p).max() <= 1e-12
