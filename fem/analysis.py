@@ -36,7 +36,7 @@ class StressResult:
     """Deflection and stresses of the flight (SI). Arrays: per mesh vertex or quadrature point."""
 
     tip_deflection_m: float            # largest |u| on the outer edge
-    tip_axial_deflection_m: float      # u_z there (negative: down)
+    tip_axial_deflection_m: float      # the outer edge's u_z of largest magnitude (negative: down)
     weld_stress_pa: float              # linearised membrane + bending at the shaft: the failure stress
     weld_membrane_pa: float
     weld_bending_pa: float
@@ -319,7 +319,7 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
     reaction = (k @ u - f).reshape(-1, 3)[topo.shaft].sum(axis=0)
     return dict(
         tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
-        tip_axial_deflection_m=float(tip[i_tip, 2]),
+        tip_axial_deflection_m=float(tip[int(np.argmax(np.abs(tip[:, 2]))), 2]),
         weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
         weld_bending_pa=weld.bending_pa, weld_corner_peak_pa=float(shaft_vm),
         max_von_mises_pa=float(max(vm.max(), vm_v.max())), max_principal_pa=float(max(p1.max(), p1_v.max())),

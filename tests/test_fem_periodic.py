@@ -35,6 +35,8 @@ def test_helical_sector_equals_translation_periodic_full_turn():
     assert sec.weld_stress_pa == pytest.approx(turn.weld_stress_pa, rel=0.005)
     open_turn = fem.solve(turn_mesh, MAT, LOADS, ends="open")
     assert open_turn.tip_deflection_m > 1.05 * turn.tip_deflection_m  # cut ends are weaker
+    # independent: stack-notes measured 4.81 um axial tip deflection of this cut turn (other code)
+    assert abs(open_turn.tip_axial_deflection_m) == pytest.approx(4.81e-6, rel=0.01)
 
 
 @pytest.mark.parametrize("start", [37.0, 200.0])
