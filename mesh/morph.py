@@ -15,9 +15,9 @@ from .quality import QualityLimits, hex_plan_terms, hex_quality_axial, mesh_qual
 
 KEEP = object()
 
-#: skfem's cached topology (functions of ``t`` only) carried over to the morphed mesh.
-_TOPOLOGY_CACHE = ("_facets", "_t2f", "_f2t", "_edges", "_t2e", "_boundary_facets", "_boundary_edges",
-                   "_interior_facets", "_nodes_set")
+#: skfem's cached topology (functions of ``t`` only) carried over to the morphed mesh; never the
+#: cached mapping, which depends on the node positions.
+_TOPOLOGY_CACHE = ("_facets", "_t2f", "_f2t", "_f2e", "_edges", "_t2e")
 
 
 def _acceptable(q, limits: QualityLimits) -> bool:

@@ -113,3 +113,14 @@ def test_morph_quality_limits_are_enforced():
     # of the innermost Gauss points, between the shaft and the first radial node
     c = H / (2 * math.pi)
     assert RI / math.hypot(RI, c) < fm.quality.min_scaled_jacobian < fm.radii_m[1] / math.hypot(fm.radii_m[1], c)
+
+
+def test_morph_reuses_topology_but_not_the_mapping():
+    """A FacetBasis built on the old mesh must not leak its geometry into the morphed one."""
+    fm = build_flight(GEOM, ThicknessProfile.constant(T), extent_deg=10.0)
+    a0 = face_area_m2(fm, "shaft")  # builds skfem's facets and mapping on the old mesh
+    mo = morph(fm, ThicknessProfile.constant(T / 2))
+    assert mo.mesh.facets is fm.mesh.facets  # topology carried over, not recomputed
+    assert face_area_m2(mo, "shaft") == pytest.approx(cylinder_face_area_m2(RI, T / 2, mo.extent_rad), rel=1e-3)
+    assert face_area_m2(mo, "shaft") == pytest.approx(a0 / 2, rel=1e-12)
+    assert mesh_volume_m3(mo) == pytest.approx(mesh_volume_m3(fm) / 2, rel=1e-12)
