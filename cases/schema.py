@@ -107,6 +107,12 @@ KEYS: dict[str, Key] = {
            doc="local: atan(H / 2 pi r); constant: the paper's fixed alpha"),
         _k("model.helix_angle_deg", float, 13.4, lo=0.0, hi=89.0, lo_open=True,
            doc="used when model.helix_angle = 'constant' (Table 2)"),
+        _k("model.bulk_rotation", str, "particle", choices=("particle", "ring"),
+           doc="particle: the paper's single-particle lifting limit per radius (Eqs. 3-5); "
+               "ring: the bulk turns as one body (Gabler 1981), see docs/wear-model.md"),
+        _k("model.free_surface", str, "screw", choices=("screw", "bulk"),
+           doc="angular speed that shapes the paraboloid of Eq. 11: the screw's (as printed) "
+               "or the bulk's own (only with model.bulk_rotation = 'ring')"),
         # ---- failure criteria (issue 5) ------------------------------------------
         _k("failure.safety_factor", float, 1.5, lo=1.0, hi=100.0,
            doc="allowable stress = material.yield_strength_pa / safety_factor"),
@@ -123,6 +129,10 @@ KEYS: dict[str, Key] = {
            doc="root-finding tolerance on every criterion's trip time"),
         _k("life.max_hours", float, 2e5, lo=1.0, hi=1e8,
            doc="horizon: criteria not tripped by then are reported as not reached"),
+        _k("life.radial_points", int, 41, lo=5, hi=2001,
+           doc="radial stations of the wear state (the thickness profile handed to the mesh)"),
+        _k("life.uniform_wear_rate_m_per_s", float, optional=True, lo=0.0, hi=1e-3, lo_open=True,
+           doc="verification only: a uniform depth rate replaces the Archard field everywhere"),
         # ---- mesh (issue 3; mesh.build_flight) -------------------------------------
         _k("mesh.kind", str, "hex", choices=("hex", "tet"),
            doc="structured trilinear hexahedra, or each hexahedron split into six tetrahedra"),

@@ -1,0 +1,79 @@
+"""Turn a validated :class:`cases.Case` into the parameter objects of the packages below.
+
+One function per object, so every command builds them the same way. Other
+packages' adapters (mesh, fem) may be appended below the wear section.
+"""
+
+from __future__ import annotations
+
+import wear
+
+from .errors import CaseError
+from .loader import Case
+
+
+# ---------------------------------------------------------------- wear
+def flight_geometry(case: Case) -> wear.FlightGeometry:
+    """``[flight]`` -> :class:`wear.FlightGeometry` (the wear model needs a helicoid: pitch > 0)."""
+    if case["flight.pitch_m"] <= 0:
+        raise CaseError(f"flight.pitch_m = {case['flight.pitch_m']!r}: allowed (0, 5] for the wear model "
+                        "(pitch 0 is the flat-annulus FEM check only)")
+    return wear.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
+                               outer_radius_m=case["flight.outer_radius_m"],
+                               pitch_m=case["flight.pitch_m"],
+                               thickness_m=case["flight.thickness_m"])
+
+
+def bulk(case: Case) -> wear.Bulk:
+    """``[bulk]`` -> :class:`wear.Bulk`."""
+    return wear.Bulk(density_kg_per_m3=case["bulk.density_kg_per_m3"],
+                     flight_friction_angle_deg=case["bulk.flight_friction_angle_deg"],
+                     shell_friction=case["bulk.shell_friction"],
+                     internal_friction=case["bulk.internal_friction"],
+                     particle_diameter_m=case["bulk.particle_diameter_m"])
+
+
+def operating_point(case: Case) -> wear.OperatingPoint:
+    """The rated operating point ``[operation]``."""
+    return wear.OperatingPoint(speed_rpm=case["operation.speed_rpm"], fill=case["operation.fill"])
+
+
+def duty_schedule(case: Case) -> wear.DutySchedule:
+    """``[[duty]]`` (or the rated point with share 1)."""
+    return wear.DutySchedule(points=tuple(wear.OperatingPoint(d.speed_rpm, d.fill) for d in case.duty),
+                             shares=tuple(d.share for d in case.duty))
+
+
+def archard(case: Case) -> wear.Archard:
+    """``[wear]`` -> :class:`wear.Archard` (base-metal hardness)."""
+    return wear.Archard(coefficient=case["wear.coefficient"], hardness_pa=case["wear.hardness_pa"])
+
+
+def layered_hardness(case: Case) -> wear.LayeredHardness:
+    """Base metal ``wear.hardness_pa`` under an optional ``[hardfacing]`` (axial thickness)."""
+    layer = None
+    if case["hardfacing.enabled"]:
+        layer = wear.Layer(thickness_m=case["hardfacing.thickness_m"], hardness_pa=case["hardfacing.hardness_pa"])
+    return wear.LayeredHardness(base_hardness_pa=case["wear.hardness_pa"], hardfacing=layer)
+
+
+def kinematics(case: Case) -> wear.Kinematics:
+    """``[model]`` -> :class:`wear.Kinematics`."""
+    rot, surf = case["model.bulk_rotation"], case["model.free_surface"]
+    if surf == "bulk" and rot != "ring":
+        raise CaseError(f"model.free_surface = {surf!r}: allowed 'bulk' only with model.bulk_rotation = 'ring' "
+                        f"(got {rot!r}); use 'screw'")
+    return wear.Kinematics(helix_angle=case["model.helix_angle"], helix_angle_deg=case["model.helix_angle_deg"],
+                           bulk_rotation=rot, free_surface=surf)
+
+
+def wear_case(case: Case) -> wear.WearCase:
+    """Everything the wear model needs, from one validated case."""
+    return wear.WearCase(flight=flight_geometry(case), bulk=bulk(case), rated=operating_point(case),
+                         duty=duty_schedule(case), archard=archard(case), layers=layered_hardness(case),
+                         kinematics=kinematics(case))
+
+
+def traction_function(case: Case, op: wear.OperatingPoint | None = None):
+    """The FEM load ``r -> (pressure_pa, shear_pa)`` for the case (rated point by default)."""
+    return wear.traction_function(flight_geometry(case), bulk(case), op or operating_point(case), kinematics(case))

@@ -1,0 +1,233 @@
+"""Evolution of the thickness profile t(r, time) under Archard wear.
+
+State: a radial grid, the worn depth NORMAL to the carrying face at each
+radius, and the layer structure (a hardfacing of given AXIAL thickness over
+the base metal; plate thickness axial, as in the mesh). The normal depth of a
+layer boundary at radius r is (axial thickness) * n_z(r), n_z from
+:func:`wear.face_normal_z`; :func:`wear.axial_thinning_rate` is the same
+conversion for rates.
+
+Rates. The pressure and the sliding speed do not depend on the thickness in
+this model, so at each radius the depth rate is K / H_v(exposed layer) times
+the duty-mixed sliding power sum_i share_i p_i v_i, constant between events.
+An event is a radius wearing through the hardfacing (its rate jumps by
+H_hardfacing / H_base) or through the whole plate (it is gone). Stepping is
+event-driven: :meth:`WearModel.advance` never steps past a layer boundary or
+zero thickness, it stops exactly on them and continues with the new rate, so
+the profile is exact (piecewise linear in time) whatever the step.
+
+Receding edge. Where the plate is worn through, the flight ends: the
+effective outer radius is the innermost radius where the (linearly
+interpolated) remaining thickness reaches zero. Nodes past it keep a
+"virtual" depth growing at the base-metal rate, only so that the zero
+crossing moves continuously between grid nodes. The bulk is still bounded by
+the shell, so its fill height and pressure are not changed by the recession
+(a decision: the gap flow between a receded edge and the shell is not modelled).
+
+The life loop calls, between FEM solves: :meth:`WearModel.depth_rate`
+(per radius, current state), :meth:`WearModel.time_to_next_event` and
+:meth:`WearModel.advance` (state, dt) -> new state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .archard import wear_intensity
+from .kinematics import face_normal_z
+from .params import G, InputError, WearCase
+
+HARDFACING, BASE, GONE = 0, 1, 2
+LAYER_NAMES = ("hardfacing", "base", "gone")
+_SNAP = 1e-12  # relative tolerance for landing on an event
+
+
+@dataclass(frozen=True, eq=False)
+class ThicknessState:
+    """Worn state of the flight on a radial grid.
+
+    ``depth_m``: worn depth normal to the carrying face per radius (virtual
+    beyond wear-through, see the module docstring). ``thickness_m`` and
+    ``hardfacing_m``: AXIAL thicknesses of the new plate and of its hardfacing
+    (0: none).
+    """
+
+    r_m: np.ndarray
+    depth_m: np.ndarray
+    time_s: float
+    thickness_m: float
+    pitch_m: float
+    hardfacing_m: float = 0.0
+
+    @property
+    def normal_z(self) -> np.ndarray:
+        return face_normal_z(self.r_m, self.pitch_m)
+
+    @property
+    def interface_depth_m(self) -> np.ndarray:
+        """Normal depth of the hardfacing / base interface."""
+        return self.hardfacing_m * self.normal_z
+
+    @property
+    def full_depth_m(self) -> np.ndarray:
+        """Normal depth at which the plate is worn through."""
+        return self.thickness_m * self.normal_z
+
+    @property
+    def layer(self) -> np.ndarray:
+        """Exposed layer per radius: 0 hardfacing, 1 base, 2 gone."""
+        d = self.depth_m
+        return np.where(d >= self.full_depth_m, GONE, np.where(d >= self.interface_depth_m, BASE, HARDFACING))
+
+    @property
+    def axial_loss_m(self) -> np.ndarray:
+        return self.depth_m / self.normal_z
+
+    @property
+    def axial_thickness_m(self) -> np.ndarray:
+        """Remaining axial plate thickness t(r) >= 0 (what the mesh needs)."""
+        return np.maximum(self.thickness_m - self.axial_loss_m, 0.0)
+
+    @property
+    def hardfacing_left_m(self) -> np.ndarray:
+        """Remaining axial hardfacing thickness per radius."""
+        return np.clip(self.hardfacing_m - self.axial_loss_m, 0.0, None)
+
+    @property
+    def effective_outer_radius_m(self) -> float:
+        """Innermost radius where the remaining thickness reaches zero (r_a if nowhere)."""
+        t = self.thickness_m - self.axial_loss_m  # signed, virtual past wear-through
+        idx = np.flatnonzero(t <= 0.0)
+        if idx.size == 0:
+            return float(self.r_m[-1])
+        j = int(idx[0])
+        if j == 0:
+            return float(self.r_m[0])
+        t0, t1 = t[j - 1], t[j]
+        r0, r1 = self.r_m[j - 1], self.r_m[j]
+        return float(r0 + (r1 - r0) * t0 / (t0 - t1))
+
+
+@dataclass(frozen=True, eq=False)
+class WearModel:
+    """Rates of the flight's wear on a fixed radial grid (cheap to evaluate)."""
+
+    r_m: np.ndarray
+    intensity_w_per_m2: np.ndarray  # duty-mixed sum_i share_i p_i v_i
+    coefficient: float
+    base_hardness_pa: float
+    hardfacing_hardness_pa: float
+
+    def rate_in_layer(self, layer: int) -> np.ndarray:
+        h = self.hardfacing_hardness_pa if layer == HARDFACING else self.base_hardness_pa
+        return self.coefficient / h * self.intensity_w_per_m2
+
+    def depth_rate(self, state: ThicknessState) -> np.ndarray:
+        """Normal depth rate (m/s) per radius for the current state; 0 where worn through."""
+        lay = state.layer
+        rate = np.where(lay == HARDFACING, self.rate_in_layer(HARDFACING), self.rate_in_layer(BASE))
+        return np.where(lay == GONE, 0.0, rate)
+
+    def axial_rate(self, state: ThicknessState) -> np.ndarray:
+        """Axial thinning rate (m/s) per radius for the current state."""
+        return self.depth_rate(state) / state.normal_z
+
+    def _event_times(self, state: ThicknessState) -> np.ndarray:
+        lay = state.layer
+        rate = self.depth_rate(state)
+        target = np.where(lay == HARDFACING, state.interface_depth_m, state.full_depth_m)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where((rate > 0) & (lay != GONE), (target - state.depth_m) / rate, np.inf)
+        return np.maximum(t, 0.0)
+
+    def time_to_next_event(self, state: ThicknessState) -> float:
+        """Time (s) until the next radius wears through a layer or the plate (inf: never)."""
+        return float(np.min(self._event_times(state)))
+
+    def _advance_once(self, state: ThicknessState, dt: float) -> ThicknessState:
+        ev = self._event_times(state)
+        lay = state.layer
+        rate = self.depth_rate(state)
+        virtual = np.where(lay == GONE, self.rate_in_layer(BASE), 0.0)
+        d = state.depth_m + (rate + virtual) * dt
+        hit = ev <= dt * (1.0 + _SNAP) + 1e-300
+        target = np.where(lay == HARDFACING, state.interface_depth_m, state.full_depth_m)
+        d = np.where(hit, target, d)  # land exactly on the boundary
+        return replace(state, depth_m=d, time_s=state.time_s + dt)
+
+    def advance(self, state: ThicknessState, dt: float) -> ThicknessState:
+        """New state after ``dt`` seconds, stopping on every event in between (exact)."""
+        if not (dt >= 0.0 and math.isfinite(dt)):
+            raise InputError(f"dt = {dt!r}: allowed [0, inf)")
+        left = float(dt)
+        for _ in range(10 * state.r_m.size + 10):
+            te = self.time_to_next_event(state)
+            if te > left * (1.0 + _SNAP):
+                return self._advance_once(state, left) if left > 0 else state
+            state = self._advance_once(state, te)
+            left -= te
+            if left <= 0.0:
+                return state
+        raise RuntimeError("advance: too many events")  # pragma: no cover
+
+    def step(self, state: ThicknessState, max_dt: float = math.inf) -> ThicknessState:
+        """Advance by min(max_dt, time to the next event): one adaptive step."""
+        te = self.time_to_next_event(state)
+        dt = min(max_dt, te)
+        if not math.isfinite(dt):
+            raise InputError("step: no wear anywhere (all rates are zero) and no max_dt given")
+        return self.advance(state, dt)
+
+    def time_to_thickness(self, state: ThicknessState, target_m: float, max_dt: float = math.inf,
+                          max_steps: int = 1_000_000) -> float:
+        """Time from ``state`` until the thinnest remaining radius reaches ``target_m`` axially.
+
+        Marches with adaptive steps (at most ``max_dt``); inside the last step the
+        crossing is found by linear interpolation of the minimum thickness.
+        Returns inf if it never gets there.
+        """
+        def tmin(s):
+            return float(np.min(s.thickness_m - s.axial_loss_m))
+
+        t0 = state.time_s
+        if tmin(state) <= target_m:
+            return 0.0
+        for _ in range(max_steps):
+            te = self.time_to_next_event(state)
+            dt = min(max_dt, te)
+            if not math.isfinite(dt):
+                return math.inf
+            new = self.advance(state, dt)
+            a, b = tmin(state), tmin(new)
+            if b <= target_m:
+                return state.time_s - t0 + dt * (a - target_m) / (a - b)
+            state = new
+        raise RuntimeError("time_to_thickness: too many steps")  # pragma: no cover
+
+
+def radial_grid(wc: WearCase, n: int = 81) -> np.ndarray:
+    """Uniform radial grid from r_i to r_a (what the mesh's radial stations use by default)."""
+    if n < 2:
+        raise InputError(f"radial points = {n!r}: allowed >= 2")
+    return np.linspace(wc.flight.inner_radius_m, wc.flight.outer_radius_m, n)
+
+
+def initial_state(wc: WearCase, r_m=None) -> ThicknessState:
+    """Unworn flight: depth 0, with the case's layers."""
+    r = radial_grid(wc) if r_m is None else np.asarray(r_m, dtype=float)
+    hf = wc.layers.hardfacing.thickness_m if wc.layers.hardfacing is not None else 0.0
+    return ThicknessState(r_m=r, depth_m=np.zeros_like(r), time_s=0.0, thickness_m=wc.flight.thickness_m,
+                          pitch_m=wc.flight.pitch_m, hardfacing_m=hf)
+
+
+def wear_model(wc: WearCase, r_m=None, g: float = G) -> WearModel:
+    """Rates on the grid for the case's duty schedule, hardnesses and model options."""
+    r = radial_grid(wc) if r_m is None else np.asarray(r_m, dtype=float)
+    inten = wear_intensity(r, wc.flight, wc.bulk, wc.duty, wc.kinematics, g)
+    hf = wc.layers.hardfacing
+    return WearModel(r_m=r, intensity_w_per_m2=inten, coefficient=wc.archard.coefficient,
+                     base_hardness_pa=wc.layers.base_hardness_pa,
+                     hardfacing_hardness_pa=hf.hardness_pa if hf is not None else wc.layers.base_hardness_pa)
