@@ -79,3 +79,23 @@ def test_exports(tmp_path, capsys):
     assert "von_mises_pa" in m.point_data and m.point_data["displacement_m"].shape[1] == 3
     back = meshio.read(inp)
     assert back.points.shape[0] == out["inp"]["nodes"]
+
+
+def test_sector_equals_turn_under_the_wear_traction(capsys):
+    """LX-200 rated point (wear traction + centrifugal + gravity): the helical sector and the
+    translation-periodic turn (9 degrees per element) agree within 0.5 %."""
+    sec = _json(capsys, ["stress", CASE, "--json", "--model", "sector"])
+    turn = _json(capsys, ["stress", CASE, "--json", "--model", "turn",
+                          "--set", "mesh.circumferential_elements=40"])
+    assert turn["model"] == "turn" and turn["ends"] == "translation"
+    assert sec["tip_deflection_m"] == pytest.approx(turn["tip_deflection_m"], rel=0.005)
+    assert sec["weld_stress_pa"] == pytest.approx(turn["weld_stress_pa"], rel=0.005)
+    assert turn["dofs"] > 30 * sec["dofs"]
+
+
+def test_open_turns_model(capsys):
+    out = _json(capsys, ["stress", CASE, "--json", "--model", "turns:2",
+                         "--set", "mesh.circumferential_elements=48", "--set", "mesh.radial_elements=6"])
+    assert out["model"] == "turns:2" and out["ends"] == "open"
+    assert len(out["weld_station_stress_pa"]) > 1
+    assert out["weld_stress_pa"] == pytest.approx(max(out["weld_station_stress_pa"]))
