@@ -1,0 +1,93 @@
+"""Run one design where it lands (this process, a local worker process or a Dask worker).
+
+:func:`run_task` is the only function shipped to workers. It takes a plain,
+picklable task dict, rebuilds and validates the case, calls the runner and
+returns one flat row. It never raises for a failing design: the exception's
+type and one-line message go into the row, so a failure never stops a sweep.
+
+A process-wide lock makes sure one design runs at a time per process, so a
+Dask worker started with several threads still drives a single Gmsh.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import socket
+import threading
+import time
+from datetime import datetime, timezone
+from typing import Any, Callable, Mapping
+
+from ..loader import Case, validate
+
+Runner = Callable[[Case], Mapping[str, Any]]
+
+DEFAULT_RUNNER = "cases.life:run_design"
+
+#: environment variables that pin the BLAS / OpenMP thread pools
+BLAS_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+#: row fields the machinery owns; a runner key with one of these names is stored as ``out.<name>``
+RESERVED = ("design_id", "seq", "label", "status", "error", "error_type", "wall_s", "worker",
+            "finished_utc", "throughput_kg_per_s", "case_json", "user_error")
+
+_RUN_LOCK = threading.Lock()
+
+
+def resolve_runner(runner: str | Runner) -> Runner:
+    """A callable, or ``"module:function"`` imported here."""
+    if callable(runner):
+        return runner
+    mod, sep, func = str(runner).partition(":")
+    if not sep or not mod or not func:
+        from ..errors import CaseError
+        raise CaseError(f"--runner = {runner!r}: allowed module:function, e.g. {DEFAULT_RUNNER}")
+    return getattr(importlib.import_module(mod), func)
+
+
+def _plain(v: Any) -> float | int | str | None:
+    """A value SQLite stores as is: numbers, strings, None (numpy scalars unwrapped)."""
+    if v is None or isinstance(v, str):
+        return v
+    if hasattr(v, "item") and not isinstance(v, (list, tuple)):
+        v = v.item()
+    if isinstance(v, bool):
+        return int(v)
+    if isinstance(v, int):
+        return v
+    if isinstance(v, float):
+        return v if not math.isnan(v) else None
+    return str(v)
+
+
+def one_line(exc: BaseException) -> str:
+    """The exception's message on one line (first line of a multi-line message)."""
+    text = str(exc).strip() or type(exc).__name__
+    return " ".join(text.split())
+
+
+def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
+    """Run one design; return its row (status ``ok`` or ``error``)."""
+    row: dict[str, Any] = {"design_id": task["design_id"], "status": "ok", "error": None,
+                           "error_type": None, "user_error": None}
+    t0 = time.perf_counter()
+    with _RUN_LOCK:
+        try:
+            case = validate(task["case"], source=task.get("source", ""))
+            out = resolve_runner(task["runner"])(case)
+            for k, v in dict(out).items():
+                row[f"out.{k}" if k in RESERVED else k] = _plain(v)
+        except Exception as exc:  # noqa: BLE001 - recorded in the store, never stops the sweep
+            row.update(status="error", error=one_line(exc), error_type=type(exc).__name__,
+                       user_error=int(bool(getattr(type(exc), "user_error", False))))
+    row["wall_s"] = time.perf_counter() - t0
+    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    row["finished_utc"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    return row
+
+
+def pin_blas_threads() -> None:
+    """Pool initializer: pin the BLAS thread pools of this worker process to one thread."""
+    os.environ.update(BLAS_ENV)

@@ -1,0 +1,138 @@
+"""PNG plots of a sweep's results (matplotlib, Agg backend).
+
+- ``life_map.png``: life over two swept keys. Where other swept keys vary too,
+  each cell shows the shortest life over them (the worst case). A grid gives
+  a heat map with one annotated cell per value pair; scattered designs (a
+  Latin hypercube) give a scatter coloured by life.
+- ``life_vs_<key>.png``: life against each swept key, one point per design,
+  coloured by the governing criterion.
+- ``pareto_throughput_life.png``: throughput estimate (``cases.sweep.throughput``)
+  against life; the Pareto front (no other design has both more throughput and
+  a longer life) is drawn as a line.
+
+Only ``ok`` designs with a finite life are drawn.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+LIFE = "life_hours"
+
+
+def _mpl():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _slug(key: str) -> str:
+    return key.replace(".", "-")
+
+
+def usable(df):
+    """Rows drawn: status ok and a finite life."""
+    import numpy as np
+
+    if LIFE not in df.columns:
+        return df.iloc[0:0]
+    life = df[LIFE].astype(float)
+    return df[(df["status"] == "ok") & np.isfinite(life)]
+
+
+def pareto_front(throughput, life) -> list[int]:
+    """Indices of the designs no other design beats in both throughput and life, by throughput."""
+    import numpy as np
+
+    q = np.asarray(throughput, float)
+    t = np.asarray(life, float)
+    order = np.lexsort((-t, -q))  # throughput descending, then life descending
+    front, best = [], -np.inf
+    for i in order:
+        if t[i] > best:
+            front.append(int(i))
+            best = t[i]
+    return front[::-1]
+
+
+def life_map(df, kx: str, ky: str, path: Path) -> Path:
+    import numpy as np
+
+    plt = _mpl()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=110)
+    table = df.pivot_table(index=ky, columns=kx, values=LIFE, aggfunc="min")
+    if table.size <= 400 and table.notna().values.mean() >= 0.5:
+        img = ax.imshow(table.values, origin="lower", aspect="auto", cmap="viridis")
+        ax.set_xticks(range(table.shape[1]), [f"{v:g}" for v in table.columns])
+        ax.set_yticks(range(table.shape[0]), [f"{v:g}" for v in table.index])
+        for (i, j), v in np.ndenumerate(table.values):
+            if np.isfinite(v):
+                ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="w")
+    else:
+        img = ax.scatter(df[kx], df[ky], c=df[LIFE], cmap="viridis", s=30)
+    fig.colorbar(img, ax=ax, label="life [h]" + (" (min over other keys)" if _others(df, kx, ky) else ""))
+    ax.set_xlabel(kx)
+    ax.set_ylabel(ky)
+    ax.set_title("flight life")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def _others(df, kx, ky) -> bool:
+    return len(df.groupby([kx, ky])) < len(df)
+
+
+def life_vs_key(df, key: str, path: Path) -> Path:
+    plt = _mpl()
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+    groups = df.groupby("governing_criterion") if "governing_criterion" in df.columns else [("life", df)]
+    for name, g in groups:
+        ax.scatter(g[key], g[LIFE], s=18, label=str(name))
+    ax.set_xlabel(key)
+    ax.set_ylabel("life [h]")
+    ax.legend(title="governing", fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def pareto(df, path: Path) -> Path:
+    plt = _mpl()
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=110)
+    q = df["throughput_kg_per_s"].to_numpy(float) * 3.6  # t/h
+    t = df[LIFE].to_numpy(float)
+    ax.scatter(q, t, s=16, color="0.6", label="designs")
+    front = pareto_front(q, t)
+    ax.plot(q[front], t[front], "o-", color="C3", label="Pareto front")
+    ax.set_xlabel("throughput estimate [t/h]  (rho fill pi (r_a^2 - r_i^2) n H / 60)")
+    ax.set_ylabel("life [h]")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def write_plots(df, swept_keys: Sequence[str], out_dir: str | Path,
+                map_keys: tuple[str, str] | None = None) -> list[Path]:
+    """Write every plot the results allow; return their paths."""
+    out = Path(out_dir)
+    ok = usable(df)
+    if ok.empty:
+        return []
+    numeric = [k for k in swept_keys if k in ok.columns and ok[k].nunique() > 1]
+    written = [life_vs_key(ok, k, out / f"life_vs_{_slug(k)}.png") for k in numeric]
+    pair = map_keys or (tuple(numeric[:2]) if len(numeric) >= 2 else None)
+    if pair:
+        written.append(life_map(ok, pair[0], pair[1], out / "life_map.png"))
+    written.append(pareto(ok, out / "pareto_throughput_life.png"))
+    return written

@@ -1,0 +1,160 @@
+"""Drive a sweep: plan the store, run what is not done yet, write each row as it finishes.
+
+Resume semantics (``resume=True``):
+
+- designs whose row is ``ok`` or ``error`` are skipped (``retry_errors=True``
+  runs the ``error`` ones again);
+- ``pending`` designs (planned, or in flight when a run was killed) run again;
+- designs added to the sweep file since are planned and run;
+- a store holding designs that are no longer in the sweep file is refused
+  (it would mix two sweeps), as is an existing store without ``resume``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from contextlib import closing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from ..errors import CaseError
+from . import store
+from .backends import Backend, connect_client, iter_rows
+from .execute import DEFAULT_RUNNER, Runner
+from .ids import canonical_json
+from .spec import Sweep
+from .throughput import throughput_kg_per_s
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What one invocation did."""
+
+    store_path: str
+    n_designs: int   # in the sweep
+    n_skipped: int   # already done (resume)
+    n_run: int       # run by this invocation
+    n_ok: int        # of n_run
+    n_error: int     # of n_run
+    wall_s: float    # from the first submission to the last row
+
+    @property
+    def designs_per_s(self) -> float:
+        return self.n_run / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+def plan_rows(sweep: Sweep) -> list[dict[str, Any]]:
+    """The store's planned row for every design: id, position, label, inputs, throughput."""
+    rows = []
+    for d in sweep.designs:
+        row: dict[str, Any] = {"design_id": d.design_id, "seq": d.seq, "label": d.label,
+                               "case_json": canonical_json(d.case),
+                               "throughput_kg_per_s": throughput_kg_per_s(d.case)}
+        for k in sweep.input_keys:
+            v = d.case[k]
+            row[k] = int(v) if isinstance(v, bool) else v
+        rows.append(row)
+    return rows
+
+
+def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:
+    """Refuse to mix sweeps in one store; cheap, runs before any worker starts."""
+    path = store.store_path(out_dir)
+    if not path.exists():
+        return
+    if not resume:
+        raise CaseError(f"--out = {str(out_dir)!r}: holds a results store already; "
+                        "allowed: --resume to continue it, or a new folder")
+    conn = store.connect(path)
+    try:
+        stale = set(store.ids_by_status(conn)) - {d.design_id for d in sweep.designs}
+    finally:
+        conn.close()
+    if stale:
+        raise CaseError(f"--resume: {str(path)!r} holds {len(stale)} designs that are not in "
+                        f"{Path(sweep.path).name} (was the sweep or its base case edited?); "
+                        "allowed: the same sweep, or a new --out folder")
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend(),
+              runner: str | Runner = DEFAULT_RUNNER, resume: bool = False,
+              retry_errors: bool = False, progress: bool = True,
+              on_row: Callable[[Mapping[str, Any]], None] | None = None) -> SweepResult:
+    """Run every design of ``sweep`` not yet done; one store row per design in ``out_dir``."""
+    out = Path(out_dir)
+    check_out_dir(sweep, out, resume)
+    todo = _todo(sweep, out, retry_errors)
+    client = cluster = None
+    if backend.kind == "dask" and todo:
+        client, cluster = connect_client(backend)  # a bad scheduler fails here, before any file
+        if progress:
+            n = len(client.scheduler_info().get("workers", {}))
+            print(f"flightlife sweep: {backend.describe()} ({n} workers connected)", file=sys.stderr)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        conn = store.create(store.store_path(out))
+        try:
+            store.plan(conn, plan_rows(sweep), {
+                "sweep_file": str(Path(sweep.path).resolve()), "base_case": sweep.base_path,
+                "input_keys": list(sweep.input_keys), "swept_keys": list(sweep.swept_keys),
+                "runner": runner if isinstance(runner, str) else f"{runner.__module__}:{runner.__qualname__}",
+                "n_designs": len(sweep.designs)})
+            if retry_errors:
+                store.reset(conn, [d.design_id for d in todo])
+            tasks = [{"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source,
+                      "runner": runner} for d in todo]
+            n_ok = n_err = 0
+            t0 = time.perf_counter()
+            bar = _bar(len(tasks), progress)
+            try:
+                with closing(iter_rows(tasks, backend, client)) as rows:
+                    for row in rows:
+                        store.record(conn, row)
+                        if row["status"] == "ok":
+                            n_ok += 1
+                        else:
+                            n_err += 1
+                        if on_row is not None:
+                            on_row(row)
+                        if bar is not None:
+                            bar.set_postfix_str(f"{n_err} errors", refresh=False)
+                            bar.update(1)
+            finally:
+                if bar is not None:
+                    bar.close()
+            wall = time.perf_counter() - t0
+        finally:
+            conn.close()
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    return SweepResult(store_path=str(store.store_path(out)), n_designs=len(sweep.designs),
+                       n_skipped=len(sweep.designs) - len(tasks), n_run=n_ok + n_err,
+                       n_ok=n_ok, n_error=n_err, wall_s=wall)
+
+
+def _todo(sweep: Sweep, out: Path, retry_errors: bool) -> list:
+    """Designs to run: not in the store, ``pending``, or (retry_errors) ``error``."""
+    path = store.store_path(out)
+    if not path.exists():
+        return list(sweep.designs)
+    conn = store.connect(path)
+    try:
+        status = store.ids_by_status(conn)
+    finally:
+        conn.close()
+    again = {"pending", "error"} if retry_errors else {"pending"}
+    return [d for d in sweep.designs if status.get(d.design_id, "pending") in again]
+
+
+def _bar(total: int, progress: bool):
+    if not progress or total == 0:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="design", desc="sweep", file=sys.stderr, dynamic_ncols=True,
+                smoothing=0.1)

@@ -1,0 +1,236 @@
+"""Read and validate a sweep file; expand it into designs.
+
+A sweep file is TOML::
+
+    base = "lx200.toml"                 # relative to the sweep file
+
+    [set]                                # optional: constants for every design
+    "operation.fill" = 0.6
+
+    [grid]                               # cartesian product of the lists
+    "operation.speed_rpm" = [200, 280]
+    "flight.pitch_m" = [0.15, 0.2]
+
+    [[design]]                           # explicit designs (optional label)
+    label = "1"
+    "operation.speed_rpm" = 120
+
+    [lhs]                                # Latin hypercube over float keys
+    samples = 20
+    seed = 1
+    [lhs.ranges]
+    "flight.thickness_m" = [0.006, 0.010]
+
+The parts present (grid, design list, hypercube) are crossed with each other:
+the designs are their cartesian product, in that order, with the grid's last
+key varying fastest. A key may appear in one part only. Every design is
+validated through :meth:`cases.Case.with_overrides` before anything runs.
+
+Designs whose resolved cases are identical (the paper's Table 6 repeats its
+reference row) are one design; their labels are joined with ``/``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import CaseError
+from ..loader import Case, load_case
+from ..schema import KEYS
+from .ids import design_id
+
+TOP_KEYS = ("base", "set", "grid", "design", "lhs")
+LHS_KEYS = ("samples", "seed", "ranges")
+
+
+@dataclass(frozen=True)
+class Design:
+    """One point of a sweep: its id, position, optional label and resolved case."""
+
+    design_id: str
+    seq: int
+    label: str | None
+    overrides: tuple[tuple[str, Any], ...]
+    case: Case
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A parsed sweep: the base case, the varied keys and every design."""
+
+    path: str
+    base_path: str
+    base: Case
+    input_keys: tuple[str, ...]  # keys of [set], [grid], [[design]], [lhs.ranges], in file order
+    swept_keys: tuple[str, ...]  # the keys that take more than one value
+    designs: tuple[Design, ...]
+
+
+def _err(where: str, msg: str) -> CaseError:
+    return CaseError(f"{where}: {msg}")
+
+
+def _check_key(where: str, key: str, value: Any) -> None:
+    if key not in KEYS:
+        raise _err(where, f'"{key}" = {value!r}: unknown key; allowed keys: {", ".join(sorted(KEYS))}')
+
+
+def _table(where: str, name: str, raw: Any) -> Mapping[str, Any]:
+    if not isinstance(raw, Mapping):
+        raise _err(where, f"{name} = {raw!r}: allowed a table [{name}]")
+    return raw
+
+
+def _parse_set(where: str, raw: Any) -> list[dict[str, Any]]:
+    table = _table(where, "set", raw)
+    for k, v in table.items():
+        _check_key(where, k, v)
+    return [dict(table)]
+
+
+def _parse_grid(where: str, raw: Any) -> list[dict[str, Any]]:
+    table = _table(where, "grid", raw)
+    if not table:
+        raise _err(where, "[grid] = {}: allowed at least one key with a list of values")
+    axes = []
+    for k, values in table.items():
+        _check_key(where, k, values)
+        if not isinstance(values, list) or not values:
+            raise _err(where, f'grid."{k}" = {values!r}: allowed a non-empty list of values')
+        if len({repr(v) for v in values}) != len(values):
+            raise _err(where, f'grid."{k}" = {values!r}: allowed distinct values')
+        axes.append([(k, v) for v in values])
+    return [dict(combo) for combo in itertools.product(*axes)]
+
+
+def _parse_designs(where: str, raw: Any) -> list[dict[str, Any]]:
+    if not isinstance(raw, list) or not raw or not all(isinstance(d, Mapping) for d in raw):
+        raise _err(where, f"design = {raw!r}: allowed a non-empty array of tables [[design]]")
+    out = []
+    for i, entry in enumerate(raw):
+        for k, v in entry.items():
+            if k == "label":
+                if not isinstance(v, (str, int)):
+                    raise _err(where, f"design[{i}].label = {v!r}: allowed a string")
+                continue
+            _check_key(where, k, v)
+        if not any(k != "label" for k in entry):
+            raise _err(where, f"design[{i}] = {dict(entry)!r}: allowed at least one case key")
+        out.append(dict(entry))
+    return out
+
+
+def _parse_lhs(where: str, raw: Any) -> list[dict[str, Any]]:
+    from .lhs import latin_hypercube
+
+    table = _table(where, "lhs", raw)
+    for k in table:
+        if k not in LHS_KEYS:
+            raise _err(where, f"lhs.{k}: unknown key; allowed: {', '.join(LHS_KEYS)}")
+    n = table.get("samples")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise _err(where, f"lhs.samples = {n!r}: allowed a whole number >= 1")
+    seed = table.get("seed")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise _err(where, f"lhs.seed = {seed!r}: allowed a whole number >= 0 (the same seed gives the same designs)")
+    ranges = _table(where, "lhs.ranges", table.get("ranges"))
+    if not ranges:
+        raise _err(where, "lhs.ranges = {}: allowed at least one key with [lo, hi]")
+    bounds = []
+    for k, r in ranges.items():
+        _check_key(where, k, r)
+        if KEYS[k].kind is not float:
+            raise _err(where, f'lhs.ranges."{k}" = {r!r}: allowed only number keys; put {KEYS[k].kind.__name__} keys in [grid]')
+        ok = (isinstance(r, list) and len(r) == 2
+              and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r))
+        if not ok:
+            raise _err(where, f'lhs.ranges."{k}" = {r!r}: allowed [lo, hi], two numbers')
+        if not r[0] < r[1]:
+            raise _err(where, f'lhs.ranges."{k}" = {r!r}: an empty range; allowed [lo, hi] with lo < hi')
+        bounds.append((k, float(r[0]), float(r[1])))
+    return latin_hypercube(bounds, n, seed)
+
+
+def _describe(overrides: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in overrides.items())
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Parse a sweep file and validate every design; raise :class:`CaseError` on any problem."""
+    p = Path(path)
+    where = p.name
+    if not p.is_file():
+        raise CaseError(f"sweep file = {str(p)!r}: allowed an existing .toml file")
+    try:
+        raw = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"sweep file = {str(p)!r}: not valid TOML ({exc})") from None
+    for k in raw:
+        if k not in TOP_KEYS:
+            raise _err(where, f"{k}: unknown key; allowed: {', '.join(TOP_KEYS)}")
+    base_name = raw.get("base")
+    if not isinstance(base_name, str) or not base_name:
+        raise _err(where, f"base = {base_name!r}: allowed the path of a case file, relative to the sweep file")
+    base_path = (p.parent / base_name).resolve()
+    if not base_path.is_file():
+        raise _err(where, f"base = {base_name!r}: no such file {str(base_path)!r}; allowed a case file relative to the sweep file")
+    base = load_case(base_path)
+
+    factors: list[list[dict[str, Any]]] = []
+    if "set" in raw:
+        factors.append(_parse_set(where, raw["set"]))
+    parsers = {"grid": _parse_grid, "design": _parse_designs, "lhs": _parse_lhs}
+    present = [name for name in parsers if name in raw]
+    if not present:
+        raise _err(where, "no designs; allowed at least one of [grid], [[design]], [lhs]")
+    for name in present:
+        factors.append(parsers[name](where, raw[name]))
+
+    # a key may be varied in one place only
+    owner: dict[str, int] = {}
+    input_keys: list[str] = []
+    for i, factor in enumerate(factors):
+        for entry in factor:
+            for k in entry:
+                if k == "label":
+                    continue
+                if owner.setdefault(k, i) != i:
+                    raise _err(where, f'"{k}": set in two parts of the sweep; allowed in one of [set], [grid], [[design]], [lhs] only')
+                if k not in input_keys:
+                    input_keys.append(k)
+
+    designs: list[Design] = []
+    by_id: dict[str, int] = {}
+    combos = list(itertools.product(*factors))
+    for combo in combos:
+        merged: dict[str, Any] = {}
+        label = None
+        for entry in combo:
+            for k, v in entry.items():
+                if k == "label":
+                    label = str(v)
+                else:
+                    merged[k] = v
+        try:
+            case = base.with_overrides(merged)
+        except CaseError as exc:
+            raise _err(where, f"design {len(designs) + 1} ({_describe(merged)}): {exc}") from None
+        resolved = tuple((k, case[k]) for k in input_keys if k in merged)
+        did = design_id(case)
+        if did in by_id:
+            j = by_id[did]
+            old = designs[j]
+            if label is not None:
+                joined = label if old.label is None else f"{old.label}/{label}"
+                designs[j] = Design(old.design_id, old.seq, joined, old.overrides, old.case)
+            continue
+        by_id[did] = len(designs)
+        designs.append(Design(did, len(designs), label, resolved, case))
+
+    swept = tuple(k for k in input_keys if len({repr(dict(d.overrides).get(k)) for d in designs}) > 1)
+    return Sweep(path=str(p), base_path=str(base_path), base=base, input_keys=tuple(input_keys),
+                 swept_keys=swept, designs=tuple(designs))
