@@ -11,8 +11,8 @@ import skfem
 from .errors import MeshError, bad
 from .flightmesh import FlightMesh
 from .geometry import FlightGeometry, ThicknessProfile
-from .grid import (BuildSpec, hex_connectivity, layer_heights, node_coordinates, radial_grid,
-                   resolve_circumferential, structured_index)
+from .grid import (BuildSpec, hardfacing_nodes, hex_connectivity, layer_heights, node_coordinates, radial_grid,
+                   resolve_circumferential, structured_index, subdomains)
 
 KINDS = ("hex", "tet")
 ENGINES = ("gmsh", "numpy")
@@ -77,8 +77,9 @@ def make_spec(geom: FlightGeometry, profile: ThicknessProfile, *, extent_deg, tu
     if thickness_floor_m is not None and not (math.isfinite(thickness_floor_m) and thickness_floor_m > 0):
         raise bad("thickness_floor_m", thickness_floor_m, "(0, inf) or None")
     if hardfacing_thickness_m is not None and not isinstance(hardfacing_thickness_m, ThicknessProfile):
-        if not (isinstance(hardfacing_thickness_m, (int, float)) and hardfacing_thickness_m > 0):
-            raise bad("hardfacing_thickness_m", hardfacing_thickness_m, "(0, thickness) or None")
+        if isinstance(hardfacing_thickness_m, bool) or not isinstance(hardfacing_thickness_m, (int, float)) \
+                or not (math.isfinite(hardfacing_thickness_m) and hardfacing_thickness_m >= 0):
+            raise bad("hardfacing_thickness_m", hardfacing_thickness_m, "[0, thickness), a profile, or None")
     ri, ra = geom.inner_radius_m, geom.outer_radius_m
     if not profile.covers(ri, ra):
         raise bad("ThicknessProfile.radius_m", (float(profile.radius_m[0]), float(profile.radius_m[-1])),
@@ -122,21 +123,32 @@ def _boundaries(facets: np.ndarray, index: np.ndarray, n_radial_nodes: int, spec
     return {name: np.nonzero(np.all(m, axis=0))[0].astype(np.int64) for name, m in tests.items()}
 
 
-def assemble_mesh(geom: FlightGeometry, spec: BuildSpec, p: np.ndarray, hexes: np.ndarray,
-                  index: np.ndarray, n_radial_nodes: int, element_layer: np.ndarray):
-    """skfem mesh with the named boundaries and subdomains from structured indices."""
+def assemble_mesh(spec: BuildSpec, p: np.ndarray, hexes: np.ndarray, index: np.ndarray, n_radial_nodes: int,
+                  sub: dict):
+    """skfem mesh with the named boundaries from structured indices and the given subdomains."""
     if spec.kind == "tet":
-        t = hexes[KUHN_TETS.T.reshape(4, 6, 1), np.arange(hexes.shape[1])[None, None, :]]
-        t = t.reshape(4, -1)
-        layer = np.repeat(element_layer[None, :], 6, axis=0).reshape(-1)
-        m = skfem.MeshTet1(p, t, validate=False)
+        m = skfem.MeshTet1(p, split_hexes(hexes), validate=False)
     else:
-        layer = element_layer
         m = skfem.MeshHex1(p, hexes, validate=False)
-    sub = {"base": np.nonzero(layer < spec.thickness_layers)[0].astype(np.int64)}
-    if spec.hardfacing_layers:
-        sub["hardfacing"] = np.nonzero(layer >= spec.thickness_layers)[0].astype(np.int64)
     return replace(m, _boundaries=_boundaries(m.facets, index, n_radial_nodes, spec), _subdomains=sub)
+
+
+def split_hexes(hexes: np.ndarray) -> np.ndarray:
+    """(4, 6 n_el) Kuhn tetrahedra; tetrahedron 6 e + m comes from hexahedron e."""
+    t = hexes[KUHN_TETS.T.reshape(4, 6, 1), np.arange(hexes.shape[1])[None, None, :]]  # (4, 6, n_el)
+    return t.transpose(0, 2, 1).reshape(4, -1)
+
+
+def element_index(t: np.ndarray, node_index: np.ndarray) -> np.ndarray:
+    """(i, j, k) of each element's lowest corner (every Kuhn tetrahedron contains its hexahedron's)."""
+    return node_index[:, t].min(axis=1)
+
+
+def mesh_subdomains(spec: BuildSpec, profile: ThicknessProfile, radii: np.ndarray, hardfacing,
+                    t: np.ndarray, node_index: np.ndarray) -> dict:
+    tn = profile(radii)
+    h, band = hardfacing_nodes(spec, tn, radii, hardfacing)
+    return subdomains(spec, element_index(t, node_index), h, band)
 
 
 def build_with_spec(geom: FlightGeometry, profile: ThicknessProfile, spec: BuildSpec,
@@ -152,7 +164,9 @@ def build_with_spec(geom: FlightGeometry, profile: ThicknessProfile, spec: Build
         index = structured_index(radii.size, spec)
         hexes, layer = hex_connectivity(radii.size, spec)
     p = node_coordinates(geom, spec, radii, heights, index)
-    m = assemble_mesh(geom, spec, p, hexes, index, radii.size, layer)
+    cells = split_hexes(hexes) if spec.kind == "tet" else hexes
+    sub = mesh_subdomains(spec, profile, radii, hardfacing_thickness_m, cells, index)
+    m = assemble_mesh(spec, p, hexes, index, radii.size, sub)
     fm = FlightMesh(mesh=m, geometry=geom, profile=profile, spec=spec, radii_m=radii, node_index=index,
                     effective_outer_radius_m=r_eff, hardfacing_thickness_m=hardfacing_thickness_m,
                     origin=origin)
@@ -173,7 +187,8 @@ def build_flight(geom: FlightGeometry, profile: ThicknessProfile, extent_deg: fl
     ``radial_grading`` times wider than its inner neighbour), circumferential
     elements (None: at most 3 degrees each), ``thickness_layers`` base layers
     plus ``hardfacing_layers`` under the carrying face when
-    ``hardfacing_thickness_m`` (float or profile) is given. ``kind="tet"`` splits
+    ``hardfacing_thickness_m`` (the remaining hardfacing: float or profile, 0
+    where worn off) is given. ``kind="tet"`` splits
     each hexahedron into six tetrahedra. With ``thickness_floor_m`` the edge
     worn below the floor is cut off (``effective_outer_radius_m``).
     """

@@ -8,7 +8,8 @@ layer node k. Its position is, with c = H / (2 pi) and s = +1 (right) / -1 (left
 
 where h_k is the height above the underside of layer node k: the base layers
 split t - h_f evenly, the hardfacing layers split h_f evenly (h_f = hardfacing
-thickness, 0 without a layer). This is the twisted extrusion of the meridional
+band height: the remaining hardfacing, at least MIN_HARDFACING_SHARE t; 0
+without a layer). This is the twisted extrusion of the meridional
 section whose top edge is the polyline through (r_i, t(r_i)). Every builder and
 ``morph`` compute positions with :func:`node_coordinates`, so morphing equals
 regenerating to rounding.
@@ -88,10 +89,35 @@ def radial_grid(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile
     return np.concatenate((kept, [re])), re
 
 
+#: Where the hardfacing is thinner than this share of the local thickness (worn off, or nearly),
+#: its band of element layers keeps this height so that no element collapses; such band elements
+#: are base metal when less than half of their band is hardfacing (see :func:`subdomains`).
+MIN_HARDFACING_SHARE = 0.05
+
+
 def _thickness_at(value, r: np.ndarray) -> np.ndarray:
     if isinstance(value, ThicknessProfile):
         return value(r)
     return np.full(r.shape, float(value))
+
+
+def hardfacing_nodes(spec: BuildSpec, t: np.ndarray, radii: np.ndarray, hardfacing) -> tuple[np.ndarray, np.ndarray]:
+    """(remaining hardfacing h, height of the hardfacing band) at the radial nodes; zeros without a layer.
+
+    ``hardfacing`` is the remaining hardfacing thickness (float or profile), 0 where worn off; the
+    base metal under it (t - h) must stay positive.
+    """
+    if not spec.hardfacing_layers:
+        z = np.zeros_like(t)
+        return z, z
+    h = _thickness_at(hardfacing, radii)
+    bad_h = (h < 0) | (h >= t)
+    if np.any(bad_h):
+        k = int(np.argmax(bad_h))
+        raise MeshError(
+            f"hardfacing_thickness_m = {float(h[k])!r} at r = {radii[k]:.6g} m: "
+            f"allowed [0, {float(t[k]):.6g}) (the remaining hardfacing, below the thickness there)")
+    return h, np.maximum(h, MIN_HARDFACING_SHARE * t)
 
 
 def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile, radii: np.ndarray,
@@ -104,24 +130,31 @@ def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfi
             f"thickness_m = {float(t[k])!r} at r = {radii[k]:.6g} m: allowed > 0 at every kept radius "
             f"(set thickness_floor_m to drop a worn-through edge)")
     nb, nh = spec.thickness_layers, spec.hardfacing_layers
-    if nh:
-        h = _thickness_at(hardfacing, radii)
-        if np.any(h <= 0) or np.any(h >= t):
-            k = int(np.argmax((h <= 0) | (h >= t)))
-            raise MeshError(
-                f"hardfacing_thickness_m = {float(h[k])!r} at r = {radii[k]:.6g} m: "
-                f"allowed (0, {float(t[k]):.6g}) (the thickness there)")
-    else:
-        h = np.zeros_like(t)
-    base = t - h
+    _, band = hardfacing_nodes(spec, t, radii, hardfacing)
+    base = t - band
     frac_b = np.arange(nb + 1, dtype=float) / nb
     cols = [base[:, None] * frac_b[None, :]]
     if nh:
         frac_h = np.arange(1, nh + 1, dtype=float) / nh
-        cols.append(base[:, None] + h[:, None] * frac_h[None, :])
+        cols.append(base[:, None] + band[:, None] * frac_h[None, :])
     heights = np.concatenate(cols, axis=1)
     heights[:, -1] = t  # exact carrying face
     return heights
+
+
+def subdomains(spec: BuildSpec, element_index: np.ndarray, h: np.ndarray, band: np.ndarray) -> dict:
+    """``base`` and (with a layer) ``hardfacing`` element index arrays.
+
+    ``element_index`` is the (i, j, k) of each element's lowest corner. A band element is
+    hardfacing when at least half of its band height is hardfacing (mean over its radial nodes);
+    where h >= MIN_HARDFACING_SHARE t everywhere that is every band element.
+    """
+    i, _, k = element_index
+    in_band = k >= spec.thickness_layers
+    if not spec.hardfacing_layers:
+        return {"base": np.arange(i.size, dtype=np.int64)}
+    hf = in_band & (h[i] + h[i + 1] >= 0.5 * (band[i] + band[i + 1]))
+    return {"base": np.nonzero(~hf)[0].astype(np.int64), "hardfacing": np.nonzero(hf)[0].astype(np.int64)}
 
 
 def thetas(spec: BuildSpec) -> np.ndarray:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .build import build_with_spec
+from .build import build_with_spec, mesh_subdomains
 from .errors import MeshError
 from .flightmesh import FlightMesh
 from .geometry import ThicknessProfile
@@ -32,6 +32,8 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
     Node positions come from the same formula as the builders
     (``grid.node_coordinates`` on the stored structured indices), so a morph
     equals a regeneration to rounding. The result's ``origin`` is "morphed".
+    ``hardfacing_thickness_m`` is the remaining hardfacing (float or profile,
+    0 where worn off); by default the mesh's own value is kept.
 
     It regenerates (``origin`` "regenerated", new topology, ``build_with_spec``)
     when the morph cannot keep the topology: the receding edge drops or adds
@@ -71,6 +73,8 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
         else:
             p = node_coordinates(geom, spec, radii, heights, fm.node_index)
         m = replace(fm.mesh, doflocs=p)
+        if spec.hardfacing_layers:  # where the hardfacing wears off, band elements become base metal
+            m = replace(m, _subdomains=mesh_subdomains(spec, new_profile, radii, hf, m.t, fm.node_index))
         for name in _TOPOLOGY_CACHE:
             if name in fm.mesh.__dict__:
                 m.__dict__[name] = fm.mesh.__dict__[name]

@@ -124,3 +124,31 @@ def test_morph_reuses_topology_but_not_the_mapping():
     assert face_area_m2(mo, "shaft") == pytest.approx(cylinder_face_area_m2(RI, T / 2, mo.extent_rad), rel=1e-3)
     assert face_area_m2(mo, "shaft") == pytest.approx(a0 / 2, rel=1e-12)
     assert mesh_volume_m3(mo) == pytest.approx(mesh_volume_m3(fm) / 2, rel=1e-12)
+
+
+def test_hardfacing_worn_off_at_the_edge():
+    """Wear takes the hardfacing first: where it is gone its band of elements becomes base metal."""
+    h0 = 0.003
+    wear = 0.005 * ((R - RI) / (RA - RI)) ** 2  # the hardfacing is gone beyond x = sqrt(0.6)
+    prof, hf = ThicknessProfile(R, T - wear), ThicknessProfile(R, np.clip(h0 - wear, 0.0, None))
+    opts = dict(extent_deg=10.0, radial_elements=40, radial_grading=1.0)
+    new = build_flight(GEOM, ThicknessProfile.constant(T), hardfacing_thickness_m=h0, **opts)
+    mo = morph(new, prof, hardfacing_thickness_m=hf)
+    re = build_flight(GEOM, prof, hardfacing_thickness_m=hf, **opts)
+    assert mo.origin == "morphed" and np.abs(mo.mesh.p - re.mesh.p).max() <= 1e-12
+    np.testing.assert_array_equal(mo.mesh.subdomains["hardfacing"], re.mesh.subdomains["hardfacing"])
+    a = mo.extent_rad
+    x_off = math.sqrt(h0 / 0.005)
+    # int (h0 - 0.005 x^2) r dr over [RI, RI + x_off (RA - RI)], closed form in u = r - RI
+    u1, L = x_off * (RA - RI), RA - RI
+    ref_hf = a * (h0 * (u1**2 / 2 + RI * u1) - 0.005 / L**2 * (u1**4 / 4 + RI * u1**3 / 3))
+    assert mesh_volume_m3(mo, "hardfacing") == pytest.approx(ref_hf, rel=5e-3)
+    ref = a * (T * (RA**2 - RI**2) / 2 - 0.005 / L**2 * _int_r_sq(RI, RA))
+    assert mesh_volume_m3(mo) == pytest.approx(ref, rel=1e-3)
+    assert len(mo.mesh.subdomains["hardfacing"]) < len(new.mesh.subdomains["hardfacing"])
+    # all of it worn off: no hardfacing element left, the flight is whole
+    gone = morph(new, ThicknessProfile.constant(T - h0), hardfacing_thickness_m=0.0)
+    assert gone.mesh.subdomains["hardfacing"].size == 0
+    assert mesh_volume_m3(gone, "base") == pytest.approx(a * (T - h0) * (RA**2 - RI**2) / 2, rel=1e-3)
+    with pytest.raises(MeshError, match=r"^hardfacing_thickness_m = 0.008 at r = 0.02 m: allowed \[0, 0.008\)"):
+        build_flight(GEOM, ThicknessProfile.constant(T), extent_deg=5.0, hardfacing_thickness_m=T)
