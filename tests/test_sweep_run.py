@@ -21,7 +21,7 @@ import pandas as pd
 import pytest
 
 from cases.cli import main
-from cases.sweep import Backend, load_sweep, read_results, run_sweep
+from cases.sweep import Backend, load_sweep, read_results, run_sweep, throughput_kg_per_s
 
 HERE = Path(__file__).resolve().parent
 CASES = HERE.parent / "cases"
@@ -104,8 +104,9 @@ def test_serial_store_has_one_row_per_design_with_outputs_and_errors(tmp_path):
     check_against_closed_form(df, sw)
     ok = df[df.status == "ok"]
     assert set(ok["governing_criterion"]) == {"thickness", "stress"}
-    assert set(df["throughput_kg_per_s"].round(6)) == {
-        round(1500 * 0.8 * math.pi * 0.0096 * n * h / 60, 6) for n in (200, 400) for h in (0.15, 0.3)}
+    # the stored throughput is the estimate of each design's case (checked itself in test_sweep_spec)
+    by_id = {d.design_id: throughput_kg_per_s(d.case) for d in sw.designs}
+    assert all(r.throughput_kg_per_s == by_id[r.design_id] for r in df.itertuples())
 
 
 def test_existing_store_needs_resume_and_resume_runs_nothing_twice(tmp_path, capsys):

@@ -10,6 +10,7 @@ import pytest
 from cases import load_case
 from cases.errors import CaseError
 from cases.sweep import load_sweep, throughput_kg_per_s
+from cases.sweep.throughput import upper_bound_kg_per_s
 from cases.sweep.ids import design_id
 from cases.sweep.plots import pareto_front
 
@@ -133,14 +134,52 @@ def test_missing_base_is_a_user_error(tmp_path):
         load_sweep(p)
 
 
-def test_throughput_matches_hand_calculation():
+def test_throughput_upper_bound_matches_hand_calculation():
     case = load_case(CASES / "lx200.toml")
     # 1500 kg/m3 * 0.8 * pi (0.1^2 - 0.02^2) m2 * (280/60 1/s * 0.15 m)
     hand = 1500 * 0.8 * math.pi * 0.0096 * 0.7
-    assert throughput_kg_per_s(case) == pytest.approx(hand, rel=1e-12)
+    assert upper_bound_kg_per_s(case) == pytest.approx(hand, rel=1e-12)
     assert hand == pytest.approx(25.334, abs=1e-3)
-    doubled = case.with_overrides({"flight.pitch_m": 0.3})
-    assert throughput_kg_per_s(doubled) == pytest.approx(2 * hand, rel=1e-12)
+
+
+def _reference_throughput(case) -> float:
+    """Particle model written out (Eq. 5 with tan inside the root; Eq. 6 corrected), scipy quad."""
+    from scipy.integrate import quad
+
+    from cases import adapters
+    from wear.fill import fill_height
+
+    g = 9.80665
+    ri, ra, h = case["flight.inner_radius_m"], case["flight.outer_radius_m"], case["flight.pitch_m"]
+    beta = math.radians(case["bulk.flight_friction_angle_deg"])
+    mu_g, n, fill = case["bulk.shell_friction"], case["operation.speed_rpm"], case["operation.fill"]
+    w = n * 2 * math.pi / 60
+    flight = adapters.flight_geometry(case)
+
+    def vz(r):
+        a = math.atan(h / (2 * math.pi * r))
+        vk = math.sqrt(r * g * math.tan(a + beta) / mu_g) if a + beta < math.pi / 2 else math.inf
+        return max(w * r - min(w * r, vk), 0.0) * math.tan(a)
+
+    k = lambda r: float(fill_height(r, flight, fill, w))  # noqa: E731
+    num = quad(lambda r: k(r) * vz(r) * r, ri, ra, limit=200, epsabs=1e-14)[0]
+    den = quad(lambda r: k(r) * r, ri, ra, limit=200, epsabs=1e-14)[0]
+    return case["bulk.density_kg_per_m3"] * fill * math.pi * (ra**2 - ri**2) * num / den
+
+
+@pytest.mark.parametrize("over", [{}, {"flight.pitch_m": 0.3}, {"operation.speed_rpm": 400.0},
+                                  {"operation.fill": 0.3, "flight.pitch_m": 0.1}])
+def test_throughput_matches_written_out_kinematics(over):
+    case = load_case(CASES / "lx200.toml").with_overrides(over)
+    q = throughput_kg_per_s(case)
+    assert q == pytest.approx(_reference_throughput(case), rel=1e-6)
+    assert 0 < q < upper_bound_kg_per_s(case)
+
+
+def test_throughput_is_zero_when_the_bulk_co_rotates():
+    # far below the critical speed the flight carries the bulk round without lifting it
+    case = load_case(CASES / "lx200.toml").with_overrides({"operation.speed_rpm": 20.0})
+    assert throughput_kg_per_s(case) == 0.0
 
 
 def test_pareto_front_exact_set():

@@ -51,12 +51,20 @@ def plan_rows(sweep: Sweep) -> list[dict[str, Any]]:
     for d in sweep.designs:
         row: dict[str, Any] = {"design_id": d.design_id, "seq": d.seq, "label": d.label,
                                "case_json": canonical_json(d.case),
-                               "throughput_kg_per_s": throughput_kg_per_s(d.case)}
+                               "throughput_kg_per_s": _throughput(d.case)}
         for k in sweep.input_keys:
             v = d.case[k]
             row[k] = int(v) if isinstance(v, bool) else v
         rows.append(row)
     return rows
+
+
+def _throughput(case) -> float | None:
+    """The estimate, or None where the wear model rejects the case (the run records why)."""
+    try:
+        return throughput_kg_per_s(case)
+    except ValueError:
+        return None
 
 
 def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:
