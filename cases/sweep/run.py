@@ -89,13 +89,20 @@ def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:
 def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend(),
               runner: str | Runner = DEFAULT_RUNNER, resume: bool = False,
               retry_errors: bool = False, progress: bool = True,
-              on_row: Callable[[Mapping[str, Any]], None] | None = None) -> SweepResult:
-    """Run every design of ``sweep`` not yet done; one store row per design in ``out_dir``."""
+              on_row: Callable[[Mapping[str, Any]], None] | None = None,
+              client=None) -> SweepResult:
+    """Run every design of ``sweep`` not yet done; one store row per design in ``out_dir``.
+
+    ``client``: an already connected :class:`distributed.Client` to run on (with
+    ``backend.kind == "dask"``); it is left open. Otherwise the backend starts
+    and stops its own workers.
+    """
     out = Path(out_dir)
     check_out_dir(sweep, out, resume)
     todo = _todo(sweep, out, retry_errors)
-    client = cluster = None
-    if backend.kind == "dask" and todo:
+    own = client is None
+    cluster = None
+    if backend.kind == "dask" and todo and own:
         client, cluster = connect_client(backend)  # a bad scheduler fails here, before any file
         if progress:
             n = len(client.scheduler_info().get("workers", {}))
@@ -136,7 +143,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
         finally:
             conn.close()
     finally:
-        if client is not None:
+        if own and client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
