@@ -63,8 +63,11 @@ def kinematics(case: Case) -> wear.Kinematics:
     if surf == "bulk" and rot != "ring":
         raise CaseError(f"model.free_surface = {surf!r}: allowed 'bulk' only with model.bulk_rotation = 'ring' "
                         f"(got {rot!r}); use 'screw'")
+    if case["model.shell_pressure"] != "centrifugal" and rot != "ring":
+        raise CaseError(f"model.shell_pressure = {case['model.shell_pressure']!r}: allowed only with "
+                        f"model.bulk_rotation = 'ring' (got {rot!r}); use 'centrifugal'")
     return wear.Kinematics(helix_angle=case["model.helix_angle"], helix_angle_deg=case["model.helix_angle_deg"],
-                           bulk_rotation=rot, free_surface=surf)
+                           bulk_rotation=rot, free_surface=surf, shell_pressure=case["model.shell_pressure"])
 
 
 def wear_case(case: Case) -> wear.WearCase:

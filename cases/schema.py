@@ -113,6 +113,9 @@ KEYS: dict[str, Key] = {
         _k("model.free_surface", str, "screw", choices=("screw", "bulk"),
            doc="angular speed that shapes the paraboloid of Eq. 11: the screw's (as printed) "
                "or the bulk's own (only with model.bulk_rotation = 'ring')"),
+        _k("model.shell_pressure", str, "centrifugal", choices=("centrifugal", "janssen"),
+           doc="ring model: what presses the bulk on the shell; janssen adds the lateral pressure "
+               "of its weight, K0 = 1 - sin(atan mu_s)"),
         # ---- failure criteria (issue 5) ------------------------------------------
         _k("failure.safety_factor", float, 1.5, lo=1.0, hi=100.0,
            doc="allowable stress = material.yield_strength_pa / safety_factor"),
@@ -129,6 +132,8 @@ KEYS: dict[str, Key] = {
            doc="root-finding tolerance on every criterion's trip time"),
         _k("life.max_hours", float, 2e5, lo=1.0, hi=1e8,
            doc="horizon: criteria not tripped by then are reported as not reached"),
+        _k("life.horizon_factor", float, 3.0, lo=1.0, hi=1000.0,
+           doc="after the governing trip, run on to this multiple of its time for the other criteria"),
         _k("life.radial_points", int, 41, lo=5, hi=2001,
            doc="radial stations of the wear state (the thickness profile handed to the mesh)"),
         _k("life.uniform_wear_rate_m_per_s", float, optional=True, lo=0.0, hi=1e-3, lo_open=True,

@@ -110,3 +110,35 @@ def test_bad_input_through_a_subprocess():
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("flightlife: error: operation.fill = 0")
     assert "Traceback" not in proc.stderr
+
+
+# ------------------------------------------------------------ calibration data files
+HEADER = "speed_rpm,fill,pitch_m,wear_rate_m_per_s\n"
+CSV_BAD = [
+    ("missing column", "speed_rpm,fill,wear_rate_m_per_s\n280,0.8,9e-10\n", "missing pitch_m"),
+    ("not a number", HEADER + "280,0.8,0.15,abc\n", "wear_rate_m_per_s = 'abc'"),
+    ("nan", HEADER + "280,nan,0.15,9e-10\n", "fill = 'nan'"),
+    ("zero rate", HEADER + "280,0.8,0.15,0\n", "wear_rate_m_per_s = 0.0"),
+    ("rate in mm/s", HEADER + "280,0.8,0.15,5\n", "wear_rate_m_per_s = 5.0"),
+    ("short row", HEADER + "280,0.8\n", "fields"),
+    ("empty", "# nothing\n", "empty"),
+    ("fill out of range", HEADER + "280,1.8,0.15,9e-10\n", "operation.fill"),
+    ("pitch in mm", HEADER + "280,0.8,150,9e-10\n", "flight.pitch_m"),
+]
+
+
+@pytest.mark.parametrize("label,text,needle", CSV_BAD, ids=[c[0] for c in CSV_BAD])
+def test_bad_calibration_data(tmp_path, capsys, label, text, needle):
+    p = tmp_path / "data.csv"
+    p.write_text(text)
+    _check_one_line(capsys, ["calibrate", str(ROOT / "cases" / "lx200.toml"), str(p)], needle)
+
+
+@pytest.mark.parametrize("on", ["0", "13", "x", "3,,4"])
+def test_bad_calibration_rows(capsys, on):
+    _check_one_line(capsys, ["calibrate", str(ROOT / "cases" / "lx200.toml"),
+                             str(ROOT / "cases" / "edem_table7.csv"), "--on", on], "--on")
+
+
+def test_missing_data_file(capsys):
+    _check_one_line(capsys, ["calibrate", str(ROOT / "cases" / "lx200.toml"), "nope.csv"], "data file")

@@ -190,6 +190,8 @@ HELIX_ANGLE = ("local", "constant")
 BULK_ROTATION = ("particle", "ring")
 #: Which angular speed shapes the free surface of Eq. 11.
 FREE_SURFACE = ("screw", "bulk")
+#: What presses the bulk on the shell in the ring model.
+SHELL_PRESSURE = ("centrifugal", "janssen")
 
 
 @dataclass(frozen=True)
@@ -210,12 +212,19 @@ class Kinematics:
     - ``free_surface``: ``"screw"`` shapes the paraboloid of Eq. 11 with the
       screw's omega (as printed); ``"bulk"`` with the bulk's own angular speed
       (only with ``bulk_rotation = "ring"``, where the bulk has one).
+    - ``shell_pressure`` (ring model only): ``"centrifugal"`` presses the bulk
+      on the shell by its centrifugal force alone (as Eq. 3); ``"janssen"``
+      adds the lateral pressure of the bulk's own weight, K0 rho g (depth),
+      K0 = 1 - sin(phi_i) (Jaky's at-rest coefficient, the silo pressure
+      ratio of Janssen's theory; phi_i = atan(mu_s)): a granular bulk presses
+      on a wall even when it does not rotate.
     """
 
     helix_angle: str = "local"
     helix_angle_deg: float = 13.4
     bulk_rotation: str = "particle"
     free_surface: str = "screw"
+    shell_pressure: str = "centrifugal"
 
     def __post_init__(self):
         _require(self.helix_angle in HELIX_ANGLE, "helix_angle", self.helix_angle, "one of " + ", ".join(HELIX_ANGLE))
@@ -225,6 +234,10 @@ class Kinematics:
                  "one of " + ", ".join(BULK_ROTATION))
         _require(self.free_surface in FREE_SURFACE, "free_surface", self.free_surface,
                  "one of " + ", ".join(FREE_SURFACE))
+        _require(self.shell_pressure in SHELL_PRESSURE, "shell_pressure", self.shell_pressure,
+                 "one of " + ", ".join(SHELL_PRESSURE))
+        _require(not (self.shell_pressure == "janssen" and self.bulk_rotation != "ring"),
+                 "shell_pressure", self.shell_pressure, "'janssen' only with bulk_rotation = 'ring'")
         _require(not (self.free_surface == "bulk" and self.bulk_rotation != "ring"),
                  "free_surface", self.free_surface, "'bulk' only with bulk_rotation = 'ring'")
 

@@ -96,6 +96,10 @@ def _ring_lift_omega(flight: FlightGeometry, bulk: Bulk, fill: float, surface_om
     demand = int rho k r dr * g tan(alpha + beta) * r (Eq. 3's circumferential
     force per unit mass at the lifting limit, at its lever arm). Columns with
     alpha + beta >= 90 deg cannot be lifted and carry no demand.
+    With ``shell_pressure = "janssen"`` the wall also carries the lateral
+    pressure of the bulk's weight, K0 rho g (k_a - z), i.e. K0 rho g k_a^2 / 2
+    per unit wall length (k_a: fill height at the shell), whose drag helps to
+    hold the bulk back; if that alone exceeds the demand, Omega = 0.
     """
     ri, ra = flight.inner_radius_m, flight.outer_radius_m
     x, w = radial_nodes(ri, ra, clip_radii(flight, fill, surface_omega, g))
@@ -103,9 +107,16 @@ def _ring_lift_omega(flight: FlightGeometry, bulk: Bulk, fill: float, surface_om
     ab = helix_angle(x, flight, kin) + bulk.friction_angle_rad
     ok = ab < 0.5 * math.pi - 1e-12
     t = np.where(ok, np.tan(np.where(ok, ab, 0.0)), 0.0)
-    demand = g * np.sum(w * k * x * x * t)
-    wall = bulk.shell_friction * ra * ra * np.sum(w * k * x)
-    return math.sqrt(demand / wall)
+    demand = g * np.sum(w * k * x * x * t) / (bulk.shell_friction * ra * ra)
+    if kin.shell_pressure == "janssen":
+        ka = float(fill_height(np.array([ra]), flight, fill, surface_omega, g)[0])
+        demand -= janssen_ratio(bulk) * g * ka * ka / 2.0
+    return math.sqrt(max(demand, 0.0) / np.sum(w * k * x))
+
+
+def janssen_ratio(bulk: Bulk) -> float:
+    """K0 = 1 - sin(phi_i), phi_i = atan(mu_s): lateral / vertical stress of the bulk at rest (Jaky)."""
+    return 1.0 - math.sin(math.atan(bulk.internal_friction))
 
 
 def ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
@@ -120,6 +131,8 @@ def ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin:
     if kin.free_surface == "screw":
         return w, lift_corot, True
     f = lambda om: om - _ring_lift_omega(flight, bulk, op.fill, om, kin, g)  # noqa: E731
+    if f(0.0) >= 0.0:
+        return 0.0, 0.0, True
     om = brentq(f, 0.0, w, xtol=1e-14, rtol=1e-13)
     return om, om, True
 
@@ -127,6 +140,8 @@ def ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin:
 def ring_critical_rpm(flight: FlightGeometry, bulk: Bulk, fill: float, kin: Kinematics, g: float = G) -> float:
     """Screw speed (rpm) at which the ring model starts to lift (and slide)."""
     f = lambda om: om - _ring_lift_omega(flight, bulk, fill, om, kin, g)  # noqa: E731
+    if f(1e-9) >= 0:
+        return 0.0
     hi = 1.0
     while f(hi) < 0:
         hi *= 2.0

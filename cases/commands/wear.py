@@ -52,7 +52,7 @@ def summary(case, points: int = 17) -> dict:
         "fill": op.fill,
         "pitch_m": f.pitch_m,
         "model": {"helix_angle": kin.helix_angle, "bulk_rotation": kin.bulk_rotation,
-                  "free_surface": kin.free_surface},
+                  "free_surface": kin.free_surface, "shell_pressure": kin.shell_pressure},
         "fill_case": wear.fill_case(f, op.fill, surface),
         "fill_parameter_q": wear.fill_parameter(surface, f),
         "critical_rpm_outer": float(wear.critical_speed_rpm(np.array([f.outer_radius_m]), f, b, kin)[0]),
@@ -108,7 +108,8 @@ def print_table(out: dict) -> None:
     print(f"  operating point: {out['speed_rpm']:g} rpm, fill {out['fill']:g}, pitch {out['pitch_m'] * 1000:g} mm")
     m = out["model"]
     print(f"  model: helix angle {m['helix_angle']}, bulk rotation {m['bulk_rotation']}, "
-          f"free surface {m['free_surface']}")
+          f"free surface {m['free_surface']}" + (f", shell pressure {m['shell_pressure']}"
+                                                 if m["bulk_rotation"] == "ring" else ""))
     print(f"  fill case {out['fill_case']} (corrected Table 1; q = {out['fill_parameter_q']:.4g})")
     print(f"  critical speed (single particle): {out['critical_rpm_outer']:.1f} rpm at r_a, "
           f"{out['critical_rpm_inner']:.1f} rpm at r_i")
