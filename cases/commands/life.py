@@ -1,0 +1,120 @@
+"""``flightlife life``: when does this flight fail, and why.
+
+The wear model thins the flight step by step under the case's duty schedule; the worn
+geometry is morphed and re-solved for every load case; every failure criterion is
+tracked as a margin and its trip time found by root finding (``cases.life``).
+
+Outputs (``--out DIR``, default ``out/<case name>``), written complete or not at all:
+``summary.json``, ``history.csv``, ``flight.pvd`` with ``steps/*.vtu`` (ParaView), and
+the plots ``thickness.png``, ``margins.png``, ``flight_3d.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .common import add_case_arguments, case_from_args, print_json
+
+HELP = "predict the remaining life of the flight and the governing failure criterion"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_case_arguments(parser)
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output folder (default: out/<case name>); an existing one is kept as DIR.old-*")
+    parser.add_argument("--no-output", action="store_true", help="write nothing; print the result only")
+    parser.add_argument("--inspection", default=None, metavar="FILE.csv",
+                        help="start from a measured profile (radius_m, thickness_m, operating_hours)")
+    parser.add_argument("--model", default=None, metavar="MODEL",
+                        help="structural model: sector | turn | turns:N | plate (default: fem.model)")
+    parser.add_argument("--json", action="store_true", help="print summary.json to stdout")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar (batch use)")
+
+
+def versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for name in ("flightlife", "numpy", "scipy", "scikit-fem", "gmsh", "meshio", "pyvista", "pypardiso"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..inspection import read_inspection
+    from ..life import predict_life
+    from ..models import ModelChoice
+
+    case = case_from_args(args)
+    insp = read_inspection(args.inspection, case) if args.inspection else None
+    choice = None
+    if args.model:
+        base = ModelChoice.from_case(case)
+        choice = ModelChoice.parse(args.model, element=base.element, sector_deg=base.sector_deg,
+                                   radial_elements=base.radial_elements, thickness_layers=base.thickness_layers,
+                                   radial_grading=base.radial_grading)
+    out_dir = None if args.no_output else Path(args.out or Path("out") / Path(args.case).stem)
+    pred = predict_life(case, inspection=insp, choice=choice, keep_fields=out_dir is not None,
+                        progress=not (args.quiet or args.json) and sys.stderr.isatty())
+    extra = {"case": case.to_dict(), "case_file": str(args.case), "overrides": list(args.overrides),
+             "inspection": str(args.inspection) if args.inspection else None, "versions": versions()}
+    if out_dir is not None:
+        extra["seconds"] = dict(pred.seconds)
+        extra["seconds"]["outputs"] = _write_outputs(pred, out_dir, extra)
+        extra["out"] = str(out_dir)
+    if args.json:
+        body = pred.summary()
+        body.update(extra)
+        print_json(body)
+    else:
+        _print(pred, out_dir)
+    return 0
+
+
+def _write_outputs(pred, out_dir: Path, extra: dict) -> float:
+    from ..life_report import (plot_margins, plot_thickness, render_flight, write_history, write_pvd,
+                               write_summary)
+    from ..outputs import staged_output
+
+    t0 = time.perf_counter()
+    with staged_output(out_dir) as d:
+        write_history(pred, d / "history.csv")
+        vtus = write_pvd(pred, d)
+        plot_thickness(pred, d / "thickness.png")
+        plot_margins(pred, d / "margins.png")
+        if vtus:
+            i = pred.failure_index()
+            s = pred.history[i]
+            gov = pred.governing_criterion or "none"
+            render_flight(vtus[i], d / "flight_3d.png",
+                          f"flight at failure, {s.hours:,.0f} h (governing: {gov}); full turn of the periodic sector")
+        seconds = time.perf_counter() - t0
+        extra = {**extra, "seconds": {**extra.get("seconds", {}), "outputs": seconds}}
+        write_summary(pred, d / "summary.json", extra)  # last: its presence marks a complete folder
+    return seconds
+
+
+def _print(pred, out_dir) -> None:
+    if pred.life_hours is None:
+        print(f"no criterion trips within the run ({pred.stop_reason})")
+    else:
+        head = f"life {pred.life_hours:,.1f} h"
+        if pred.start_hours:
+            head += f" ({pred.remaining_hours:,.1f} h remaining after {pred.start_hours:,.1f} h)"
+        print(f"{head}, governed by {pred.governing_criterion}  (model {pred.model}, "
+              f"tolerance {pred.tolerance_hours:g} h)")
+    print(f"{'criterion':16s} {'trips at (h)':>14s} {'final margin':>13s}  limit")
+    for c in pred.criteria.values():
+        trip = f"{c.trip_hours:14,.1f}" if c.trip_hours is not None else f"{'not reached':>14s}"
+        print(f"{c.name:16s} {trip} {c.final_margin:13.3f}  {c.limit}")
+    sec = pred.seconds
+    print("seconds: " + ", ".join(f"{k} {v:.3f}" for k, v in sec.items())
+          + f"; {pred.evaluations} structural evaluations; stopped: {pred.stop_reason}")
+    if out_dir is not None:
+        print(f"results in {out_dir}/")

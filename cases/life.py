@@ -1,0 +1,393 @@
+"""The life loop: wear thins the flight step by step, the structure is re-solved on the
+worn geometry, and every failure criterion is tracked as a margin over time.
+
+Margins are 1 for a new flight and 0 when the criterion trips; each is
+``1 - demand / capacity``:
+
+- ``weld_stress``: linearised membrane + bending stress at the shaft weld against the
+  allowable ``material.yield_strength_pa / failure.safety_factor`` (the raw corner peak
+  is singular and is never used, see docs/fem.md);
+- ``peak_stress``: the largest von Mises stress away from the weld (r - r_i >= 2 t, the
+  worn region) against the same allowable;
+- ``thickness``: wear used of the allowance, (t0 - t_min) / (t0 - f t0), with
+  f = ``failure.min_thickness_fraction``;
+- ``edge_recession``: (r_a - r_eff) / ``failure.max_edge_recession_m`` (default one particle
+  diameter: a gap wider than a particle lets the bulk slip back past the flight);
+- ``tip_deflection``: outer-edge deflection / ``failure.max_tip_deflection_m``.
+
+Stepping. The wear state is integrated exactly between events (``wear.evolution``: the
+rates do not depend on thickness, so t(r, time) is piecewise linear in time and no step
+ever jumps a layer boundary or zero thickness). Steps are bounded by
+``life.max_thickness_step_fraction`` of nominal thickness at the fastest-wearing radius
+and by the change of every open margin, and end on wear events; they exist to bracket the structural margins. Each trip time
+is then located by Brent's method between the two steps that bracket it, re-evaluating
+the structure at the trial times, to ``life.tolerance_hours``. The governing criterion is
+the first to trip. The loop goes on, for the other criteria, until every criterion has
+tripped, the edge has receded past its limit (the flight no longer carries the bulk, so
+the model's premise ends), the wear has stopped everywhere, the flight can no longer be
+meshed, ``life.horizon_factor`` times the governing life, or ``life.max_hours``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import brentq
+
+import wear
+from wear.evolution import ThicknessState, WearModel, initial_state, wear_model
+
+from . import adapters
+from .errors import CaseError
+from .inspection import Inspection
+from .loader import Case
+from .models import LoadCase, ModelChoice, StructuralModel, load_cases, make_model
+
+CRITERIA = ("weld_stress", "peak_stress", "thickness", "edge_recession", "tip_deflection")
+SECONDS_PER_HOUR = 3600.0
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The capacities the margins are measured against (SI)."""
+
+    allowable_stress_pa: float
+    nominal_thickness_m: float
+    min_thickness_m: float
+    max_edge_recession_m: float
+    max_tip_deflection_m: float
+
+    @staticmethod
+    def from_case(case: Case) -> "Limits":
+        t0 = case["flight.thickness_m"]
+        rec = case["failure.max_edge_recession_m"]
+        return Limits(
+            allowable_stress_pa=case["material.yield_strength_pa"] / case["failure.safety_factor"],
+            nominal_thickness_m=t0,
+            min_thickness_m=case["failure.min_thickness_fraction"] * t0,
+            max_edge_recession_m=rec if rec is not None else case["bulk.particle_diameter_m"],
+            max_tip_deflection_m=case["failure.max_tip_deflection_m"])
+
+    def describe(self) -> dict[str, str]:
+        return {
+            "weld_stress": f"weld stress <= {self.allowable_stress_pa / 1e6:.4g} MPa",
+            "peak_stress": f"peak stress away from the weld <= {self.allowable_stress_pa / 1e6:.4g} MPa",
+            "thickness": f"thinnest point >= {self.min_thickness_m * 1e3:.4g} mm",
+            "edge_recession": f"outer edge recession <= {self.max_edge_recession_m * 1e3:.4g} mm",
+            "tip_deflection": f"tip deflection <= {self.max_tip_deflection_m * 1e3:.4g} mm",
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Snapshot:
+    """The flight at one time: wear state, structural response, margins."""
+
+    hours: float
+    thickness_m: np.ndarray           # axial, on LifePrediction.radius_m
+    depth_m: np.ndarray               # worn depth normal to the carrying face
+    min_thickness_m: float
+    effective_outer_radius_m: float
+    tip_deflection_m: float
+    weld_stress_pa: float
+    max_von_mises_pa: float
+    peak_away_from_weld_pa: float
+    margins: dict
+    kind: str = "step"                # "step", "start" or "trip:<criterion>"
+    fields: object = None             # (FlightMesh, StressResult) when kept for export
+
+
+@dataclass(frozen=True)
+class CriterionResult:
+    name: str
+    limit: str
+    trip_hours: float | None          # None: not reached (see LifePrediction.stop_reason)
+    final_margin: float
+
+
+@dataclass(frozen=True, eq=False)
+class LifePrediction:
+    """The result of :func:`predict_life`."""
+
+    radius_m: np.ndarray
+    nominal_thickness_m: float
+    start_hours: float
+    history: tuple[Snapshot, ...]
+    criteria: dict                    # name -> CriterionResult
+    life_hours: float | None
+    governing_criterion: str | None
+    stop_reason: str
+    model: str
+    tolerance_hours: float
+    limits: dict
+    seconds: dict = field(default_factory=dict)
+    evaluations: int = 0
+
+    def failure_index(self) -> int:
+        """Index in ``history`` of the governing trip (the last entry if nothing tripped)."""
+        want = f"trip:{self.governing_criterion}"
+        return next((i for i, s in enumerate(self.history) if s.kind == want), len(self.history) - 1)
+
+    @property
+    def remaining_hours(self) -> float | None:
+        return None if self.life_hours is None else self.life_hours - self.start_hours
+
+    def summary(self) -> dict:
+        return {
+            "life_hours": self.life_hours,
+            "remaining_hours": self.remaining_hours,
+            "start_hours": self.start_hours,
+            "governing_criterion": self.governing_criterion,
+            "criteria": {n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit}
+                         for n, c in self.criteria.items()},
+            "stop_reason": self.stop_reason,
+            "model": self.model,
+            "tolerance_hours": self.tolerance_hours,
+            "steps": sum(1 for s in self.history if s.kind == "step"),
+            "structural_evaluations": self.evaluations,
+            "seconds": dict(self.seconds),
+        }
+
+    def row(self) -> dict:
+        """One flat row (for sweeps)."""
+        out = {"life_hours": self.life_hours, "governing_criterion": self.governing_criterion,
+               "remaining_hours": self.remaining_hours, "stop_reason": self.stop_reason, "model": self.model}
+        for n, c in self.criteria.items():
+            out[f"trip_hours.{n}"] = c.trip_hours
+            out[f"margin.{n}"] = c.final_margin
+        for k, v in self.seconds.items():
+            out[f"seconds.{k}"] = v
+        return out
+
+
+def margins(limits: Limits, min_thickness_m: float, effective_outer_radius_m: float, outer_radius_m: float,
+            tip_deflection_m: float, weld_stress_pa: float, peak_away_pa: float) -> dict:
+    """Every criterion's margin, 1 - demand / capacity (1 new, 0 fails)."""
+    t0 = limits.nominal_thickness_m
+    peak = 0.0 if not math.isfinite(peak_away_pa) else peak_away_pa
+    return {
+        "weld_stress": 1.0 - weld_stress_pa / limits.allowable_stress_pa,
+        "peak_stress": 1.0 - peak / limits.allowable_stress_pa,
+        "thickness": 1.0 - (t0 - min_thickness_m) / (t0 - limits.min_thickness_m),
+        "edge_recession": 1.0 - (outer_radius_m - effective_outer_radius_m) / limits.max_edge_recession_m,
+        "tip_deflection": 1.0 - tip_deflection_m / limits.max_tip_deflection_m,
+    }
+
+
+# ---------------------------------------------------------------- set-up
+def _wear_setup(case: Case, r_m: np.ndarray) -> tuple[WearModel, ThicknessState]:
+    rate = case["life.uniform_wear_rate_m_per_s"]
+    if rate is None:
+        wc = adapters.wear_case(case)
+        return wear_model(wc, r_m), initial_state(wc, r_m)
+    # verification: a uniform depth rate everywhere (the semi-analytic check); the hardness
+    # of the base metal is kept so that a hardfacing still changes the rate by H_hf / H_base
+    k, h = case["wear.coefficient"], case["wear.hardness_pa"]
+    hf = case["hardfacing.hardness_pa"] if case["hardfacing.enabled"] else h
+    wm = WearModel(r_m=r_m, intensity_w_per_m2=np.full(r_m.shape, rate * h / k), coefficient=k,
+                   base_hardness_pa=h, hardfacing_hardness_pa=hf)
+    st = ThicknessState(r_m=r_m, depth_m=np.zeros_like(r_m), time_s=0.0, thickness_m=case["flight.thickness_m"],
+                        pitch_m=case["flight.pitch_m"],
+                        hardfacing_m=case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else 0.0)
+    return wm, st
+
+
+def state_from_inspection(state0: ThicknessState, insp: Inspection) -> ThicknessState:
+    """The measured axial thickness, resampled on the wear grid, as a worn state."""
+    t = np.interp(state0.r_m, insp.radius_m, insp.thickness_m)
+    depth = (state0.thickness_m - t) * state0.normal_z  # axial loss -> depth normal to the face
+    return ThicknessState(r_m=state0.r_m, depth_m=np.maximum(depth, 0.0),
+                          time_s=insp.operating_hours * SECONDS_PER_HOUR, thickness_m=state0.thickness_m,
+                          pitch_m=state0.pitch_m, hardfacing_m=state0.hardfacing_m)
+
+
+# ---------------------------------------------------------------- the loop
+def predict_life(case: Case, *, inspection: Inspection | None = None, choice: ModelChoice | None = None,
+                 keep_fields: bool = False, progress: bool = False,
+                 on_step: Callable[[Snapshot], None] | None = None) -> LifePrediction:
+    """Predict when the flight of ``case`` fails, and by which criterion.
+
+    ``inspection``: start from a measured state instead of a new flight. ``choice``: the
+    structural model (default: the case's ``fem.*`` / ``mesh.*`` keys). ``keep_fields``:
+    keep the mesh and stress field of every step (for the ParaView export).
+    """
+    t_start = time.perf_counter()
+    sec = {"wear": 0.0, "mesh": 0.0, "fem": 0.0}
+    limits = Limits.from_case(case)
+    ra = case["flight.outer_radius_m"]
+    r = np.linspace(case["flight.inner_radius_m"], ra, case["life.radial_points"])
+    tw = time.perf_counter()
+    wm, state = _wear_setup(case, r)
+    if inspection is not None:
+        state = state_from_inspection(state, inspection)
+    sec["wear"] += time.perf_counter() - tw
+    choice = choice or ModelChoice.from_case(case)
+    lcs: tuple[LoadCase, ...] = load_cases(case)
+    tm = time.perf_counter()
+    model: StructuralModel = make_model(case, lcs, choice)
+    sec["mesh"] += time.perf_counter() - tm
+    tol_s = case["life.tolerance_hours"] * SECONDS_PER_HOUR
+    horizon_s = case["life.max_hours"] * SECONDS_PER_HOUR
+    n_eval = [0]
+
+    def evaluate(st: ThicknessState, kind: str = "step") -> Snapshot:
+        t_ax = st.axial_thickness_m
+        r_eff = st.effective_outer_radius_m
+        s = model.evaluate(r, t_ax, keep_fields=keep_fields)
+        n_eval[0] += 1
+        for k_, v_ in s.seconds.items():
+            sec[k_] = sec.get(k_, 0.0) + v_
+        tmin = float(t_ax.min())
+        m = margins(limits, tmin, r_eff, ra, s.tip_deflection_m, s.weld_stress_pa, s.peak_away_from_weld_pa)
+        return Snapshot(hours=st.time_s / SECONDS_PER_HOUR, thickness_m=t_ax, depth_m=st.depth_m.copy(),
+                        min_thickness_m=tmin, effective_outer_radius_m=r_eff,
+                        tip_deflection_m=s.tip_deflection_m, weld_stress_pa=s.weld_stress_pa,
+                        max_von_mises_pa=s.max_von_mises_pa, peak_away_from_weld_pa=s.peak_away_from_weld_pa,
+                        margins=m, kind=kind, fields=s.fields)
+
+    snap = evaluate(state, "start")
+    history = [snap]
+    trips: dict[str, float] = {n: snap.hours for n in CRITERIA if snap.margins[n] <= 0.0}
+    bar = _progress(progress)
+    stop = "every criterion tripped"
+    dt_prev = math.inf
+    while len(trips) < len(CRITERIA):
+        if "edge_recession" in trips:
+            # past the recession limit the bulk slips back past the flight: the load and
+            # wear model (a flight carrying the bulk) no longer describes the machine
+            stop = "the outer edge receded past its limit (the flight no longer carries the bulk)"
+            break
+        if state.time_s >= horizon_s * (1 - 1e-12):
+            stop = "reached life.max_hours" if not trips else "reached life.horizon_factor x the governing life"
+            break
+        tw = time.perf_counter()
+        rate = wm.axial_rate(state)
+        fastest = float(rate.max())
+        if fastest <= 0.0:
+            stop = "wear has stopped everywhere (no sliding on the remaining flight)"
+            sec["wear"] += time.perf_counter() - tw
+            break
+        dt = _step_bound(case, limits, fastest, history, trips, dt_prev)
+        # end steps on wear events (a layer or the plate worn through at a radius) while
+        # the thickness criterion is open; afterwards the edge recedes node by node and
+        # the margin bounds alone control the step (advance() is exact across events)
+        te = wm.time_to_next_event(state) if "thickness" not in trips else math.inf
+        if te > 0.0:
+            dt = min(dt, te)
+        dt = min(dt, horizon_s - state.time_s)
+        new_state = wm.advance(state, dt)
+        sec["wear"] += time.perf_counter() - tw
+        try:
+            new = evaluate(new_state)
+        except Exception as exc:  # noqa: BLE001 - a flight worn too far to mesh ends the run
+            if getattr(type(exc), "user_error", False) and type(exc).__module__.startswith("mesh"):
+                stop = f"the worn flight can no longer be meshed ({exc})"
+                break
+            raise
+        found = []
+        for name in CRITERIA:
+            if name in trips or not (snap.margins[name] > 0.0 >= new.margins[name]):
+                continue
+            t_trip, s_trip = _locate(name, state, wm, evaluate, snap, new, tol_s)
+            trips[name] = t_trip / SECONDS_PER_HOUR
+            found.append(s_trip)
+        history.extend(sorted(found, key=lambda s: s.hours))
+        history.append(new)
+        dt_prev = dt
+        if found and len(trips) == len(found):  # the governing criterion just tripped
+            horizon_s = min(horizon_s, case["life.horizon_factor"] * min(trips.values()) * SECONDS_PER_HOUR)
+        state, snap = new_state, new
+        if bar is not None:
+            used = max(0.0, min(1.0, 1.0 - min(snap.margins.values())))
+            bar.n = round(100 * used, 1)
+            bar.set_postfix_str(f"{snap.hours:,.0f} h, t_min {snap.min_thickness_m * 1e3:.2f} mm, "
+                                f"{len(trips)}/{len(CRITERIA)} criteria tripped")
+            bar.refresh()
+        if on_step is not None:
+            on_step(new)
+    if bar is not None:
+        bar.close()
+    desc = limits.describe()
+    criteria = {n: CriterionResult(n, desc[n], trips.get(n), float(history[-1].margins[n])) for n in CRITERIA}
+    gov = min(trips, key=trips.get) if trips else None
+    sec["total"] = time.perf_counter() - t_start
+    return LifePrediction(radius_m=r, nominal_thickness_m=limits.nominal_thickness_m,
+                          start_hours=history[0].hours, history=tuple(history), criteria=criteria,
+                          life_hours=trips.get(gov) if gov else None, governing_criterion=gov,
+                          stop_reason=stop, model=choice.label, tolerance_hours=case["life.tolerance_hours"],
+                          limits={"min_thickness_fraction": case["failure.min_thickness_fraction"],
+                                  "allowable_stress_pa": limits.allowable_stress_pa,
+                                  "max_edge_recession_m": limits.max_edge_recession_m,
+                                  "max_tip_deflection_m": limits.max_tip_deflection_m},
+                          seconds=sec, evaluations=n_eval[0])
+
+
+#: Largest change of any margin that has not tripped yet, per step.
+MARGIN_STEP = 0.1
+#: A step is at most this many times the previous one.
+STEP_GROWTH = 4.0
+
+
+def _step_bound(case: Case, limits: Limits, fastest_axial_rate: float, history: list, trips: dict,
+                dt_prev: float) -> float:
+    """The largest step (s) the accuracy controls allow.
+
+    While the thickness criterion is open, the fastest-wearing radius may lose at most
+    ``life.max_thickness_step_fraction`` of nominal thickness per step. Every open
+    margin may change by at most MARGIN_STEP per step, judged from its rate over the
+    last step, and a step grows at most STEP_GROWTH-fold. The wear itself is integrated
+    exactly whatever the step (``wear.evolution``); steps only bracket the trips.
+    """
+    bounds = [dt_prev * STEP_GROWTH]
+    if "thickness" not in trips:
+        bounds.append(case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_axial_rate)
+    steps = [s for s in history if s.kind in ("step", "start")]
+    if len(steps) >= 2:
+        a, b = steps[-2], steps[-1]
+        span = (b.hours - a.hours) * SECONDS_PER_HOUR
+        for name in CRITERIA:
+            if name in trips or span <= 0.0:
+                continue
+            slope = abs(b.margins[name] - a.margins[name]) / span
+            if slope > 0.0:
+                bounds.append(MARGIN_STEP / slope)
+    return min(bounds)
+
+
+def _locate(name: str, state: ThicknessState, wm: WearModel, evaluate, a: Snapshot, b: Snapshot,
+            tol_s: float) -> tuple[float, Snapshot]:
+    """Brent's method on one margin between two bracketing steps; returns (time_s, snapshot)."""
+    t_a = state.time_s
+    cache: dict[float, Snapshot] = {}
+
+    def f(t_s: float) -> float:
+        if t_s not in cache:
+            cache[t_s] = evaluate(wm.advance(state, t_s - t_a), kind=f"trip:{name}")
+        return cache[t_s].margins[name]
+
+    t_b = b.hours * SECONDS_PER_HOUR
+    # Brent's method needs f(a) > 0 >= f(b): the two step snapshots give both ends for free
+    cache[t_a], cache[t_b] = a, b
+    root = t_b if b.margins[name] == 0.0 else brentq(f, t_a, t_b, xtol=tol_s, rtol=4 * np.finfo(float).eps)
+    snap = cache[root] if root in cache else evaluate(wm.advance(state, root - t_a), kind=f"trip:{name}")
+    if snap.kind != f"trip:{name}":
+        snap = Snapshot(**{**snap.__dict__, "kind": f"trip:{name}"})
+    return root, snap
+
+
+def _progress(enabled: bool):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=100, unit="%", desc="life used", bar_format="{l_bar}{bar}| {n:.0f}% [{elapsed}] {postfix}",
+                leave=True)
+
+
+def run_design(case: Case) -> dict:
+    """One flat result row for a sweep (no outputs written, no progress shown)."""
+    pred = predict_life(case)
+    return pred.row()

@@ -1,0 +1,189 @@
+"""Write a life prediction to its output folder: JSON summary, CSV history, plots.
+
+Everything here reads a finished :class:`cases.life.LifePrediction`; nothing computes
+physics. The folder is written through :func:`cases.outputs.staged_output`, so it is
+complete or absent.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .life import LifePrediction
+
+HISTORY_COLUMNS = ("hours", "min_thickness_m", "effective_outer_radius_m", "tip_deflection_m",
+                   "weld_stress_pa", "max_von_mises_pa")
+
+
+def write_history(pred: "LifePrediction", path: Path) -> None:
+    names = list(pred.criteria)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(list(HISTORY_COLUMNS) + [f"margin_{n}" for n in names])
+        for s in pred.history:
+            w.writerow([repr(float(getattr(s, c))) for c in HISTORY_COLUMNS]
+                       + [repr(float(s.margins[n])) for n in names])
+
+
+def write_summary(pred: "LifePrediction", path: Path, extra: dict | None = None) -> None:
+    from .commands.common import _jsonable
+
+    body = pred.summary()
+    if extra:
+        body.update(extra)
+    path.write_text(json.dumps(_jsonable(body), indent=1) + "\n")
+
+
+def plot_thickness(pred: "LifePrediction", path: Path) -> None:
+    """Thickness profile t(r) at a dozen times from new to the end of the run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
+    hist = pred.history
+    picks = np.unique(np.linspace(0, len(hist) - 1, min(12, len(hist))).round().astype(int))
+    cmap = plt.get_cmap("viridis")
+    for n, i in enumerate(picks):
+        s = hist[i]
+        ax.plot(pred.radius_m * 1e3, s.thickness_m * 1e3, color=cmap(n / max(1, len(picks) - 1)),
+                label=f"{s.hours:,.0f} h")
+    t0 = pred.nominal_thickness_m
+    frac = pred.limits.get("min_thickness_fraction")
+    if frac:
+        ax.axhline(frac * t0 * 1e3, color="k", ls="--", lw=0.8, label="thickness limit")
+    ax.set_xlabel("radius r (mm)")
+    ax.set_ylabel("axial thickness t (mm)")
+    ax.set_title(f"Flight thickness over time (life {pred.life_hours:,.0f} h, {pred.governing_criterion})"
+                 if pred.life_hours is not None else "Flight thickness over time")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_margins(pred: "LifePrediction", path: Path) -> None:
+    """Weld stress, tip deflection and every margin over time, with the trip times."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    h = np.array([s.hours for s in pred.history])
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True, constrained_layout=True)
+    ax1.plot(h, [s.weld_stress_pa / 1e6 for s in pred.history], label="weld stress (MPa)")
+    ax1.plot(h, [s.max_von_mises_pa / 1e6 for s in pred.history], label="max von Mises (MPa)", ls=":")
+    ax1b = ax1.twinx()
+    ax1b.plot(h, [s.tip_deflection_m * 1e3 for s in pred.history], color="C3", label="tip deflection (mm)")
+    ax1.set_ylabel("stress (MPa)")
+    ax1b.set_ylabel("tip deflection (mm)", color="C3")
+    ax1.legend(loc="upper left", fontsize=8)
+    ax1.grid(alpha=0.3)
+    for n, name in enumerate(pred.criteria):
+        ax2.plot(h, [s.margins[name] for s in pred.history], label=name, color=f"C{n}")
+        trip = pred.criteria[name].trip_hours
+        if trip is not None:
+            ax2.axvline(trip, color=f"C{n}", ls="--", lw=0.8)
+    ax2.axhline(0.0, color="k", lw=0.8)
+    ax2.set_ylim(-0.5, 1.05)
+    ax2.set_xlabel("operating hours")
+    ax2.set_ylabel("margin (1 = new, 0 = fails)")
+    ax2.legend(fontsize=8)
+    ax2.grid(alpha=0.3)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------- ParaView export
+#: A full turn is drawn from the helical-periodic sector by repeating it (the periodic
+#: solution is the same in every sector); more copies than this are thinned out.
+MAX_COPIES = 360
+
+
+def _view_mesh(fm, res, profile_t0_m: float):
+    """The solved mesh as a meshio.Mesh, a sector repeated around one full turn.
+
+    Point data: axial ``thickness_m``, ``wear_depth_m`` (axial loss from nominal),
+    ``displacement_m`` (rotated with its copy) and ``von_mises_pa``.
+    """
+    import math
+
+    import meshio
+
+    import mesh as meshpkg
+
+    r = np.hypot(fm.mesh.p[0], fm.mesh.p[1])
+    t = fm.profile(r)
+    base = meshpkg.to_meshio(fm, {"thickness_m": t, "wear_depth_m": profile_t0_m - t,
+                                  "displacement_m": res.displacement_m,
+                                  "von_mises_pa": res.nodal_von_mises_pa})
+    extent = float(fm.extent_rad)
+    copies = 1
+    if extent < 2 * math.pi - 1e-9:
+        copies = max(1, min(MAX_COPIES, int(round(2 * math.pi / extent))))
+    if copies == 1:
+        return base
+    g = fm.geometry
+    rise = g.sign * g.lead_per_rad_m * extent
+    pts, cells, pdata = [], [], {k: [] for k in base.point_data}
+    n = base.points.shape[0]
+    block = base.cells[0]
+    for k in range(copies):
+        a = k * extent
+        c, s = math.cos(a), math.sin(a)
+        rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        pts.append(base.points @ rot.T + np.array([0.0, 0.0, k * rise]))
+        cells.append(block.data + k * n)
+        for name, arr in base.point_data.items():
+            pdata[name].append(arr @ rot.T if arr.ndim == 2 and arr.shape[1] == 3 else arr)
+    cdata = {name: [np.concatenate([arrs[0]] * copies)] for name, arrs in base.cell_data.items()}
+    return meshio.Mesh(points=np.concatenate(pts), cells=[(block.type, np.concatenate(cells))],
+                       point_data={k: np.concatenate(v) for k, v in pdata.items()}, cell_data=cdata)
+
+
+def write_pvd(pred: "LifePrediction", folder: Path) -> list[Path]:
+    """``flight.pvd`` and ``steps/step_NNNN.vtu`` per history entry (N = its index in history.csv).
+
+    Returns the path for every history entry (entries without fields are not written)."""
+    import meshio
+
+    steps = folder / "steps"
+    steps.mkdir(exist_ok=True)
+    entries = []
+    written = []
+    for i, s in enumerate(pred.history):
+        name = f"step_{i:04d}.vtu"
+        written.append(steps / name)
+        if s.fields is None:
+            continue
+        fm, res = s.fields
+        meshio.write(steps / name, _view_mesh(fm, res, pred.nominal_thickness_m))
+        entries.append(f'    <DataSet timestep="{s.hours:.6g}" group="" part="0" file="steps/{name}"/>')
+    (folder / "flight.pvd").write_text(
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+        "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+    return written
+
+
+def render_flight(vtu: Path, path: Path, title: str) -> None:
+    """A 3D view of the worn flight coloured by von Mises (pyvista, off-screen)."""
+    import pyvista as pv
+
+    pv.OFF_SCREEN = True
+    grid = pv.read(str(vtu))
+    grid["von_mises_mpa"] = grid["von_mises_pa"] / 1e6
+    p = pv.Plotter(off_screen=True, window_size=(1000, 750))
+    p.add_mesh(grid, scalars="von_mises_mpa", cmap="turbo", show_edges=False,
+               scalar_bar_args={"title": "von Mises (MPa)"})
+    p.add_text(title, font_size=10)
+    p.camera_position = "iso"
+    p.camera.elevation = 25
+    p.screenshot(str(path))
+    p.close()

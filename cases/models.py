@@ -1,0 +1,244 @@
+"""Structural models of the flight, cheapest first, behind one interface.
+
+A model turns an axial thickness profile t(r) and the scene's load cases into the few
+numbers the life depends on (tip deflection, weld stress, peak stresses). The life loop
+calls :meth:`StructuralModel.evaluate` at every wear step, so the FEM model builds its
+mesh once and morphs it afterwards (``mesh.morph``), and ``fem.solve`` caches what
+depends on the topology.
+
+- ``plate``: the closed-form annular plate (``fem.annular_plate``), clamped at the shaft,
+  free outside, under the load cases' mean normal pressure, at the thickness at the
+  root. Cheapest; blind to the helix (it warns outside its validity) and to a worn edge.
+- ``sector``: a thin helical-periodic HexS2 sector (``fem.solve(ends="helical")``): a long
+  uniform flight, exact for a profile that varies with radius only.
+- ``turn`` / ``turns:N``: whole turns, translation-periodic or with open ends.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import fem
+import mesh
+import wear
+
+from . import adapters
+from .errors import CaseError
+from .loader import Case
+
+MODELS = ("plate", "sector", "turn", "turns")
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    """One load case: a name and the ``fem.Loads`` that define it."""
+
+    name: str
+    loads: fem.Loads
+    mean_pressure_pa: float  # area-weighted mean normal pressure on the face (for the plate)
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What one structural evaluation returns (worst over the load cases)."""
+
+    tip_deflection_m: float
+    weld_stress_pa: float
+    max_von_mises_pa: float
+    peak_away_from_weld_pa: float
+    governing_load_case: str
+    effective_outer_radius_m: float
+    seconds: dict = field(default_factory=dict)
+    fields: object = None  # (FlightMesh, StressResult) of the governing load case, if kept
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    """Which model and mesh: ``name`` in MODELS, plus its discretisation."""
+
+    name: str = "sector"
+    element: str = "HexS2"
+    turns: int = 1
+    sector_deg: float = 2.0
+    radial_elements: int = 10
+    thickness_layers: int = 2
+    radial_grading: float = 1.2
+    circumferential_elements: int | None = None
+
+    def __post_init__(self):
+        if self.name not in MODELS:
+            raise CaseError(f"--model = {self.name!r}: allowed sector, turn, turns:N, plate")
+
+    @staticmethod
+    def parse(text: str, **kw) -> "ModelChoice":
+        """``sector``, ``turn``, ``turns:3``, ``plate``."""
+        if text.startswith("turns:"):
+            try:
+                n = int(text.split(":", 1)[1])
+            except ValueError:
+                n = 0
+            if not 1 <= n <= 20:
+                raise CaseError(f"--model = {text!r}: allowed turns:N with N a whole number in [1, 20]")
+            return ModelChoice(name="turns", turns=n, **kw)
+        return ModelChoice(name=text, **kw)
+
+    @staticmethod
+    def from_case(case: Case) -> "ModelChoice":
+        """The case's ``fem.*`` model and its ``mesh.*`` discretisation."""
+        return ModelChoice(name=case["fem.model"], element=case["fem.element"], turns=case["fem.turns"],
+                           sector_deg=case["fem.sector_deg"], radial_elements=case["mesh.radial_elements"],
+                           thickness_layers=case["mesh.thickness_layers"],
+                           radial_grading=case["mesh.radial_grading"],
+                           circumferential_elements=case["mesh.circumferential_elements"]
+                           if case["fem.model"] != "sector" else (case["mesh.circumferential_elements"] or 1))
+
+    @property
+    def label(self) -> str:
+        if self.name == "turns":
+            return f"turns:{self.turns}"
+        if self.name == "plate":
+            return "plate"
+        return f"{self.name} {self.element} {self.radial_elements}x{self.thickness_layers}"
+
+
+class StructuralModel:
+    """Base: evaluate a thickness profile under the load cases."""
+
+    choice: ModelChoice
+
+    def evaluate(self, radius_m: np.ndarray, thickness_m: np.ndarray, keep_fields: bool = False) -> Structure:
+        raise NotImplementedError
+
+
+def load_cases(case: Case) -> tuple[LoadCase, ...]:
+    """Every load case of the scene: one per operating point of the duty schedule.
+
+    Each carries the wear model's traction at that point (``adapters.traction_function``,
+    the very formula the wear rates use), the flight's centrifugal load and weight
+    (``loads.centrifugal``, ``loads.gravity``), times the design factor
+    (``loads.load_factor`` or the one derived from ``loads.drive_torque_nm``, docs/fem.md).
+    ``loads.uniform_pressure_pa`` replaces the traction (verification): one load case.
+    """
+    from fem.loads import drive_torque_factor
+
+    g = wear.G if case["loads.gravity"] else 0.0
+    ri, ra = case["flight.inner_radius_m"], case["flight.outer_radius_m"]
+    factor = case["loads.load_factor"]
+    q = case["loads.uniform_pressure_pa"]
+    if q is not None:
+        omega = case["operation.speed_rpm"] * math.pi / 30.0 if case["loads.centrifugal"] else 0.0
+        return (LoadCase("uniform pressure", fem.Loads(uniform_pressure_pa=q, angular_speed_rad_per_s=omega,
+                                                        gravity_m_per_s2=g, load_factor=factor), factor * q),)
+    out = []
+    for point in dict.fromkeys((d.speed_rpm, d.fill) for d in case.duty):
+        op = wear.OperatingPoint(speed_rpm=point[0], fill=point[1])
+        trac = adapters.traction_function(case, op)
+        f = factor
+        if case["loads.drive_torque_nm"] is not None:
+            f = drive_torque_factor(case["loads.drive_torque_nm"], case["flight.length_m"], trac, ri, ra,
+                                    case["flight.pitch_m"])
+        omega = op.omega_rad_per_s if case["loads.centrifugal"] else 0.0
+        loads = fem.Loads(traction=trac, angular_speed_rad_per_s=omega, gravity_m_per_s2=g, load_factor=f)
+        out.append(LoadCase(f"{point[0]:g} rpm, fill {point[1]:g}", loads, f * _mean_pressure(trac, ri, ra)))
+    return tuple(out)
+
+
+def _mean_pressure(traction, ri: float, ra: float) -> float:
+    """Area-weighted mean normal pressure on the annulus (the plate model's load)."""
+    x, w = np.polynomial.legendre.leggauss(64)
+    r = 0.5 * (ra - ri) * (x + 1.0) + ri
+    p, _ = traction(r)
+    return float(np.dot(w, np.asarray(p) * r) / np.dot(w, r))
+
+
+def _material(case: Case) -> fem.Material:
+    return fem.Material(youngs_modulus_pa=case["material.youngs_modulus_pa"],
+                        poisson_ratio=case["material.poisson_ratio"],
+                        density_kg_per_m3=case["material.density_kg_per_m3"])
+
+
+def mesh_geometry(case: Case) -> mesh.FlightGeometry:
+    return mesh.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
+                               outer_radius_m=case["flight.outer_radius_m"],
+                               pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"])
+
+
+class PlateModel(StructuralModel):
+    """Closed-form annular plate at the root thickness (Kirchhoff, ``fem.annular_plate``)."""
+
+    def __init__(self, case: Case, load_cases: tuple[LoadCase, ...], choice: ModelChoice):
+        self.case, self.load_cases, self.choice = case, load_cases, choice
+        self.material = _material(case)
+
+    def evaluate(self, radius_m, thickness_m, keep_fields=False) -> Structure:
+        ri, ra = self.case["flight.inner_radius_m"], self.case["flight.outer_radius_m"]
+        t_root = float(np.interp(ri, radius_m, thickness_m))
+        worst = None
+        for lc in self.load_cases:
+            res = fem.annular_plate(ri, ra, t_root, lc.mean_pressure_pa, self.material)
+            if worst is None or res.root_stress_pa > worst[1].root_stress_pa:
+                worst = (lc, res)
+        lc, res = worst
+        return Structure(tip_deflection_m=float(res.tip_deflection_m), weld_stress_pa=float(res.root_stress_pa),
+                         max_von_mises_pa=float(res.root_stress_pa), peak_away_from_weld_pa=math.nan,
+                         governing_load_case=lc.name, effective_outer_radius_m=ra)
+
+
+class FemModel(StructuralModel):
+    """A mesh built once and morphed to each profile, solved with ``fem.solve`` per load case."""
+
+    def __init__(self, case: Case, load_cases: tuple[LoadCase, ...], choice: ModelChoice,
+                 thickness_floor_fraction: float = 0.05):
+        self.case, self.load_cases, self.choice = case, load_cases, choice
+        self.material = _material(case)
+        self.geometry = mesh_geometry(case)
+        t0 = case["flight.thickness_m"]
+        self.floor_m = thickness_floor_fraction * t0
+        if choice.name == "sector":
+            extent = dict(extent_deg=choice.sector_deg)
+            self.ends = "helical"
+        elif choice.name == "turn":
+            extent = dict(turns=1)
+            self.ends = "translation"
+        else:
+            extent = dict(turns=choice.turns)
+            self.ends = "open"
+        self._build_kw = dict(kind="tet" if choice.element.startswith("Tet") else "hex",
+                              radial_elements=choice.radial_elements,
+                              circumferential_elements=choice.circumferential_elements,
+                              thickness_layers=choice.thickness_layers, radial_grading=choice.radial_grading,
+                              thickness_floor_m=self.floor_m, **extent)
+        self.flight_mesh = mesh.build_flight(self.geometry, mesh.ThicknessProfile.constant(t0), **self._build_kw)
+
+    def evaluate(self, radius_m, thickness_m, keep_fields=False) -> Structure:
+        import time
+
+        t0 = time.perf_counter()
+        profile = mesh.ThicknessProfile(radius_m=np.asarray(radius_m, float), thickness_m=np.asarray(thickness_m, float))
+        self.flight_mesh = mesh.morph(self.flight_mesh, profile)
+        t1 = time.perf_counter()
+        worst = None
+        for lc in self.load_cases:
+            res = fem.solve(self.flight_mesh, self.material, lc.loads, ends=self.ends, element=self.choice.element)
+            if worst is None or res.weld_stress_pa > worst[1].weld_stress_pa:
+                worst = (lc, res, max(res.tip_deflection_m, worst[2] if worst else 0.0))
+            else:
+                worst = (worst[0], worst[1], max(worst[2], res.tip_deflection_m))
+        t2 = time.perf_counter()
+        lc, res, tip = worst
+        return Structure(tip_deflection_m=float(tip), weld_stress_pa=float(res.weld_stress_pa),
+                         max_von_mises_pa=float(res.max_von_mises_pa),
+                         peak_away_from_weld_pa=float(res.peak_away_from_weld_pa),
+                         governing_load_case=lc.name,
+                         effective_outer_radius_m=float(self.flight_mesh.effective_outer_radius_m),
+                         seconds={"mesh": t1 - t0, "fem": t2 - t1},
+                         fields=(self.flight_mesh, res) if keep_fields else None)
+
+
+def make_model(case: Case, load_cases: tuple[LoadCase, ...], choice: ModelChoice) -> StructuralModel:
+    if choice.name == "plate":
+        return PlateModel(case, load_cases, choice)
+    return FemModel(case, load_cases, choice)
