@@ -23,9 +23,9 @@ from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
 from .loads import Loads, body_load, facet_load
 from .material import Material
-from .recovery import cauchy_stress, displacement_gradient, locate, max_principal, vertex_average, von_mises
+from .recovery import cauchy_stress, displacement_gradient, max_principal, vertex_average, von_mises
 from .solvers import solve_spd
-from .weld import WeldStress, hot_spot, linearised
+from .weld import WeldStress, linearised
 
 ENDS = ("helical", "translation", "open")
 REQUIRED_BOUNDARIES = ("carrying", "shaft", "outer")
@@ -40,7 +40,6 @@ class StressResult:
     weld_stress_pa: float              # linearised membrane + bending at the shaft: the failure stress
     weld_membrane_pa: float
     weld_bending_pa: float
-    weld_hot_spot_pa: float            # cross-check: IIW surface extrapolation from 0.4 t and 1.0 t
     weld_corner_peak_pa: float         # raw singular corner peak (von Mises): reported, never used
     max_von_mises_pa: float            # over all quadrature points (includes the corner peak)
     max_principal_pa: float
@@ -63,7 +62,7 @@ class StressResult:
     def summary(self) -> dict:
         """The scalar results, JSON-ready."""
         keys = ("tip_deflection_m", "tip_axial_deflection_m", "weld_stress_pa", "weld_membrane_pa",
-                "weld_bending_pa", "weld_hot_spot_pa", "weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa",
+                "weld_bending_pa", "weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa",
                 "peak_away_from_weld_pa", "dofs", "total_dofs", "solver", "element", "ends")
         out = {k: getattr(self, k) for k in keys}
         out["applied_load_n"] = [float(v) for v in self.applied_load_n]
@@ -309,16 +308,6 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
     weld = linearised(forces, pts, zeta, st_el[el_idx], area, centres)
 
     # peaks
-    # hot-spot cross-check at the station centres (angles absolute)
-    def stress_at(x):
-        cells, loc = locate(mesh, basis.mapping, x, tol_m=0.01 * t_root)
-        g = np.stack([basis.elem.gbasis(basis.mapping, loc, a, tind=cells)[0].grad[:, :, 0]
-                      for a in range(basis.Nbfun)])  # (nb, 3, k)
-        h = np.einsum("kai,akj->kij", uu[basis.element_dofs[:, cells].T], g.transpose(0, 2, 1))
-        return cauchy_stress(h[:, None], lam, mu)[:, 0]
-
-    hs, _ = hot_spot(stress_at, ri, t_root, flight_mesh.start_rad + centres, g.pitch_m, s)
-
     # raw corner peak: the largest element-vertex von Mises at a vertex on the shaft
     on_shaft_v = np.zeros(nv, dtype=bool)
     on_shaft_v[topo.shaft[topo.shaft < nv]] = True
@@ -332,7 +321,7 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
         tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
         tip_axial_deflection_m=float(tip[int(np.argmax(np.abs(tip[:, 2]))), 2]),
         weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
-        weld_bending_pa=weld.bending_pa, weld_hot_spot_pa=hs, weld_corner_peak_pa=float(shaft_vm),
+        weld_bending_pa=weld.bending_pa, weld_corner_peak_pa=float(shaft_vm),
         max_von_mises_pa=float(max(vm.max(), vm_v.max())), max_principal_pa=float(max(p1.max(), p1_v.max())),
         peak_away_from_weld_pa=peak_away,
         displacement_m=uu[:nv].copy(), nodal_von_mises_pa=nodal_vm, nodal_max_principal_pa=nodal_p1,

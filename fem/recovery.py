@@ -35,37 +35,3 @@ def vertex_average(values_ev: np.ndarray, t: np.ndarray, n_vertices: int) -> np.
     num = np.bincount(t.T.ravel(), weights=values_ev.ravel(), minlength=n_vertices)
     cnt = np.bincount(t.T.ravel(), minlength=n_vertices)
     return num / np.maximum(cnt, 1)
-
-
-def locate(mesh, mapping, x: np.ndarray, tol_m: float, iters: int = 12) -> tuple[np.ndarray, np.ndarray]:
-    """Element and reference coordinates (3, k, 1) of points ``x`` (3, k) of a curved mesh.
-
-    Candidates by bounding box, then a fixed number of clipped Newton steps of the inverse
-    isoparametric map for every (point, candidate) pair at once; the pair that maps back
-    closest wins. A point up to ``tol_m`` outside the discrete surface (chords and twisted
-    faces of a helicoid) is taken at its clipped image on that surface. (skfem's own finder
-    splits hexahedra into straight tetrahedra and misses such points.)
-    """
-    pts = mesh.p[:, mesh.t]  # (3, nv, nel)
-    lo, hi = pts.min(axis=1), pts.max(axis=1)
-    pad = tol_m
-    inside = np.all((x[:, :, None] >= lo[:, None, :] - pad) & (x[:, :, None] <= hi[:, None, :] + pad), axis=0)
-    ip, ie = np.nonzero(inside)  # candidate pairs
-    xp = x[:, ip][:, :, None]
-    dim = mesh.p.shape[0]
-    ref = np.full((dim, ip.size, 1), 0.25 if mesh.t.shape[0] == dim + 1 else 0.5)
-    for _ in range(iters):
-        dx = np.einsum("ijkl,jkl->ikl", mapping.invDF(ref, ie), xp - mapping.F(ref, ie))
-        ref = ref + dx
-        if mesh.t.shape[0] == dim + 1:  # simplex: stay in the reference tetrahedron
-            ref = np.clip(ref, 0.0, 1.0)
-            ref = ref / np.maximum(1.0, ref.sum(axis=0, keepdims=True))
-        else:
-            ref = np.clip(ref, 0.0, 1.0)
-    res = np.linalg.norm((mapping.F(ref, ie) - xp)[:, :, 0], axis=0)
-    order = np.lexsort((res, ip))
-    first = np.r_[True, ip[order][1:] != ip[order][:-1]]
-    best = order[first]
-    if best.size != x.shape[1] or np.any(res[best] > tol_m):
-        raise ValueError(f"point outside the mesh by more than {tol_m:g} m")
-    return ie[best], ref[:, best]

@@ -59,28 +59,3 @@ def linearised(forces: np.ndarray, points: np.ndarray, zeta: np.ndarray, station
     st = np.maximum(np.abs(sm + sb), np.abs(sm - sb))
     i = int(np.argmax(st))
     return WeldStress(float(st[i]), float(sm[i]), float(sb[i]), st, station_angle)
-
-
-def hot_spot(stress_at, inner_radius_m: float, thickness_m: float, angles_rad: np.ndarray,
-             pitch_m: float, sign: float) -> tuple[float, np.ndarray]:
-    """Surface hot-spot stress at the weld toe (IIW linear extrapolation from 0.4 t and 1.0 t).
-
-    ``stress_at(points (3, k)) -> sigma (k, 3, 3)``. The radial normal stress sigma_rr on the
-    carrying face and on the underside at r_i + 0.4 t and r_i + 1.0 t, at each angle, is
-    extrapolated to the shaft: sigma_hs = 1.67 sigma(0.4 t) - 0.67 sigma(1.0 t). Returns the
-    largest magnitude and the per-angle values (largest of the two faces). A cross-check of the
-    linearised weld stress, converging because both read points lie outside the singular zone.
-    """
-    t = thickness_m
-    eps = 1e-7 * t
-    rr = inner_radius_m + np.array([0.4 * t, 1.0 * t])
-    th = np.asarray(angles_rad, dtype=float)
-    r_g, th_g, z_g = np.meshgrid(rr, th, np.array([eps, t - eps]), indexing="ij")  # (2, na, 2)
-    z = sign * pitch_m * th_g / (2.0 * np.pi) + z_g
-    pts = np.stack([r_g * np.cos(th_g), r_g * np.sin(th_g), z]).reshape(3, -1)
-    sig = stress_at(pts)
-    e_r = np.stack([np.cos(th_g), np.sin(th_g), np.zeros_like(th_g)]).reshape(3, -1)
-    s_rr = np.einsum("ik,kij,jk->k", e_r, sig, e_r).reshape(r_g.shape)
-    hs = 1.67 * s_rr[0] - 0.67 * s_rr[1]  # (na, 2 faces)
-    per_angle = hs[np.arange(hs.shape[0]), np.argmax(np.abs(hs), axis=1)]
-    return float(np.max(np.abs(per_angle))), per_angle

@@ -57,9 +57,3 @@ def test_tip_deflection_and_weld_stress_converge(element, kind):
     assert tip[0] < tip[1] < tip[2] < tip[3]
     # the raw corner peak keeps growing: singular, not a failure stress
     assert peak[3] > 1.08 * peak[2] and peak[2] > 1.08 * peak[1]
-    # the hot-spot cross-check converges too (slower: its read points sit in the clamp's zone
-    # of influence), and stays within 15 % of the linearised weld stress
-    hs = [r.weld_hot_spot_pa for r in res]
-    print(f"{element}: hot spot per level {[f'{v:.4g}' for v in hs]}")
-    assert abs(hs[-1] / hs[-2] - 1) < 0.02
-    assert 0.85 < hs[-1] / weld[-1] < 1.0

@@ -86,8 +86,6 @@ def test_thin_flat_annulus_matches_kirchhoff(ab):
     assert r.tip_deflection_m == pytest.approx(pl.tip_deflection_kirchhoff_m, rel=0.01)
     assert r.weld_bending_pa == pytest.approx(pl.root_stress_pa, rel=0.01)
     assert r.weld_stress_pa == pytest.approx(pl.root_stress_pa, rel=0.01)
-    # the IIW hot-spot extrapolation (0.4 t, 1.0 t) is the same root stress on a thin plate
-    assert r.weld_hot_spot_pa == pytest.approx(pl.root_stress_pa, rel=0.01)
     assert r.tip_axial_deflection_m < 0  # pressure into the flight bends it down
 
 
