@@ -179,8 +179,13 @@ def _duty(raw: Any, values: dict[str, Any]) -> tuple[tuple[DutyPoint, ...], bool
     return tuple(points), True
 
 
-def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
-    """Read a case file, apply ``key=value`` overrides, validate."""
+def read_nested(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
+    """A case file as a nested dict, with ``base = "other.toml"`` resolved.
+
+    A variant names its base case (relative to itself) and states only what differs:
+    its tables are merged key by key over the base's; a ``[[duty]]`` array replaces the
+    base's schedule whole.
+    """
     p = Path(path)
     if not p.is_file():
         raise CaseError(f"case file = {str(p)!r}: allowed an existing .toml file")
@@ -188,6 +193,27 @@ def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
         nested = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"case file = {str(p)!r}: not valid TOML ({exc})") from None
+    base = nested.pop("base", None)
+    if base is None:
+        return nested
+    if not isinstance(base, str):
+        raise CaseError(f"base = {base!r} in {p.name}: allowed the file name of another case, e.g. \"lx200.toml\"")
+    bp = (p.parent / base).resolve()
+    if bp in _seen or bp == p.resolve():
+        raise CaseError(f"base = {base!r} in {p.name}: allowed a case that does not lead back to this one")
+    merged = read_nested(bp, _seen + (p.resolve(),))
+    for sec, body in nested.items():
+        if isinstance(body, dict) and isinstance(merged.get(sec), dict):
+            merged[sec] = {**merged[sec], **body}
+        else:
+            merged[sec] = body
+    return merged
+
+
+def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
+    """Read a case file (and its ``base``), apply ``key=value`` overrides, validate."""
+    p = Path(path)
+    nested = read_nested(p)
     for text in overrides:
         key, value = parse_override(text)
         _set_dotted(nested, key, value)

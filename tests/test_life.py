@@ -142,3 +142,34 @@ def test_bad_inspection_exits_2_and_leaves_no_output(tmp_path, capsys, body):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("flightlife: error: inspection")
     assert not out.exists() and list(tmp_path.iterdir()) == [f]
+
+
+def test_hardfaced_variant_outlives_plain_by_the_hardness_ratio(default_run):
+    """The edge wears through the 3 mm overlay H_hf / H_base times slower, then the base
+    metal at the plain rate: L_hf = L (h/a * H_hf/H_base + (a - h)/a), a = 4 mm allowance."""
+    case, pred = default_run
+    hf = load_case(CASES / "lx200_hardfaced.toml")
+    assert hf["hardfacing.enabled"] and hf["flight.pitch_m"] == case["flight.pitch_m"]  # inherits lx200
+    allowance = case["flight.thickness_m"] * (1 - case["failure.min_thickness_fraction"])
+    h = hf["hardfacing.thickness_m"]
+    ratio = hf["hardfacing.hardness_pa"] / hf["wear.hardness_pa"]
+    expected = pred.life_hours * (h / allowance * ratio + (allowance - h) / allowance)
+    got = predict_life(hf, choice=_plate()).life_hours
+    assert got == pytest.approx(expected, rel=1e-6)
+
+
+def test_duty_schedule_life_is_the_time_share_mix(default_run):
+    """Archard wear adds by sliding work: the edge's axial rate under the schedule is the
+    share-weighted mean of the single-point rates, so 1/L = sum share_i / L_i."""
+    duty = load_case(CASES / "lx200_duty.toml")
+    inv = 0.0
+    for d in duty.duty:
+        single = load_case(LX200, [f"operation.speed_rpm={d.speed_rpm}", f"operation.fill={d.fill}"])
+        inv += d.share / predict_life(single, choice=_plate()).life_hours
+    assert predict_life(duty, choice=_plate()).life_hours == pytest.approx(1.0 / inv, rel=1e-6)
+
+
+def _plate():
+    from cases.models import ModelChoice
+
+    return ModelChoice(name="plate")

@@ -30,3 +30,16 @@ def test_override_round_trip():
 def test_thickness_in_mm_is_caught_with_unit_hint():
     with pytest.raises(CaseError, match=r"flight.thickness_m = 8.*mm"):
         load_case(CASES / "lx200.toml", ["flight.thickness_m=8"])
+
+
+def test_variant_inherits_its_base_and_refuses_cycles(tmp_path):
+    hf = load_case(CASES / "lx200_hardfaced.toml")
+    plain = load_case(CASES / "lx200.toml")
+    assert hf["hardfacing.enabled"] and not plain["hardfacing.enabled"]
+    assert hf["flight.outer_radius_m"] == plain["flight.outer_radius_m"]
+    duty = load_case(CASES / "lx200_duty.toml")
+    assert [d.share for d in duty.duty] == [0.6, 0.3, 0.1]
+    (tmp_path / "a.toml").write_text('base = "b.toml"\n')
+    (tmp_path / "b.toml").write_text('base = "a.toml"\n')
+    with pytest.raises(CaseError, match="does not lead back"):
+        load_case(tmp_path / "a.toml")
