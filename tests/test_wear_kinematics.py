@@ -65,7 +65,8 @@ def test_sliding_speed_is_along_the_helix_and_divides_by_cos_alpha():
 
 @pytest.mark.parametrize("frac", [0.0, 0.01, 0.5, 0.95, 0.999])
 @pytest.mark.parametrize("kin", [Kinematics(), CONST, Kinematics(bulk_rotation="ring"),
-                                 Kinematics(bulk_rotation="ring", free_surface="bulk")])
+                                 Kinematics(bulk_rotation="ring", free_surface="bulk"),
+                                 Kinematics(bulk_rotation="ring", free_surface="bulk", shell_pressure="janssen")])
 def test_below_critical_speed_is_static_finite_and_never_negative(frac, kin):
     from wear import ring_critical_rpm
     crit = (ring_critical_rpm(F, B, 0.8, kin) if kin.bulk_rotation == "ring"
@@ -84,7 +85,8 @@ def test_below_critical_speed_is_static_finite_and_never_negative(frac, kin):
 @pytest.mark.parametrize("fill", [1e-6, 0.2, 0.8, 1.0])
 def test_traction_is_finite_everywhere(h, rpm, fill):
     f = FlightGeometry(0.02, 0.1, h)
-    for kin in (Kinematics(), Kinematics(bulk_rotation="ring", free_surface="bulk")):
+    for kin in (Kinematics(), Kinematics(bulk_rotation="ring", free_surface="bulk"),
+                Kinematics(bulk_rotation="ring", free_surface="bulk", shell_pressure="janssen")):
         t = carrying_face_traction(R, f, B, OperatingPoint(rpm, fill), kin)
         for arr in (t.pressure_pa, t.shear_pa, t.sliding_speed_m_per_s):
             assert np.all(np.isfinite(arr)) and arr.shape == R.shape

@@ -34,7 +34,8 @@ def test_consistent_reading_reproduces_the_errata_line1_numbers():
 
 
 @pytest.mark.parametrize("kin", [Kinematics(), Kinematics(bulk_rotation="ring"),
-                                 Kinematics(bulk_rotation="ring", free_surface="bulk")])
+                                 Kinematics(bulk_rotation="ring", free_surface="bulk"),
+                                 Kinematics(bulk_rotation="ring", free_surface="bulk", shell_pressure="janssen")])
 @pytest.mark.parametrize("h", [0.15, 0.2])
 def test_average_rate_rises_with_speed_and_with_fill(kin, h):
     f = FlightGeometry(0.02, 0.1, h)
