@@ -9,7 +9,6 @@ shear-corrected Mindlin value (thick).
 from __future__ import annotations
 
 import csv
-import math
 from pathlib import Path
 
 import numpy as np
