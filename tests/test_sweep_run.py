@@ -15,6 +15,7 @@ import socket
 import subprocess
 import sys
 import time
+from contextlib import closing
 from pathlib import Path
 
 import pandas as pd
@@ -220,6 +221,19 @@ def test_separately_launched_scheduler_and_worker(tmp_path, deadline):
         _stop(sched)
 
 
+def _finished_count(path: Path) -> int:
+    """Designs no longer pending in a store that another process is writing (0 if none yet)."""
+    import sqlite3
+
+    if not path.exists():
+        return 0
+    try:
+        with closing(sqlite3.connect(str(path), timeout=5)) as conn:
+            return conn.execute("SELECT COUNT(*) FROM designs WHERE status != 'pending'").fetchone()[0]
+    except sqlite3.OperationalError:  # the table is not created yet
+        return 0
+
+
 @pytest.mark.slow
 def test_sigkill_mid_run_then_resume_gives_every_design_once(tmp_path, deadline):
     sf = sweep_file(tmp_path, '"flight.thickness_m" = [0.006, 0.007, 0.008, 0.009]\n'
@@ -233,14 +247,11 @@ def test_sigkill_mid_run_then_resume_gives_every_design_once(tmp_path, deadline)
     try:
         deadline = time.monotonic() + 60
         done = 0
-        while time.monotonic() < deadline and done < 4:
-            time.sleep(0.1)
-            if (out / "results.sqlite").exists():
-                try:
-                    done = int((read_results(out)["status"] != "pending").sum())
-                except Exception:  # noqa: BLE001 - the store may be mid-creation
-                    done = 0
-        assert proc.poll() is None and 4 <= done < 20, "the sweep finished before it could be killed"
+        while time.monotonic() < deadline and done < 4 and proc.poll() is None:
+            time.sleep(0.05)
+            done = _finished_count(out / "results.sqlite")
+        state = f"done={done}, exit={proc.poll()}"
+        assert proc.poll() is None and 4 <= done < 20, f"could not kill the sweep mid-run ({state})"
     finally:
         os.killpg(proc.pid, signal.SIGKILL)  # the sweep and its worker processes
         proc.wait(timeout=10)
