@@ -94,7 +94,7 @@ class Topology:
 
 
 _CACHE: "OrderedDict[tuple, Topology]" = OrderedDict()
-_CACHE_SIZE = 8
+_CACHE_SIZE = 4  # a full-turn topology holds its scatter map (4 bytes per element-matrix entry)
 
 
 def _turns(extent_rad: float) -> float:

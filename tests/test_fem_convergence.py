@@ -42,7 +42,7 @@ def _order(f):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("element,kind", [("HexS2", "hex"), ("Hex2", "hex"), ("TetP2", "tet")])
-def test_tip_deflection_and_weld_stress_converge(element, kind):
+def test_tip_deflection_and_weld_stress_converge(element, kind, record_property):
     res = _levels(element, kind)
     tip = [r.tip_deflection_m for r in res]
     weld = [r.weld_stress_pa for r in res]
@@ -50,6 +50,8 @@ def test_tip_deflection_and_weld_stress_converge(element, kind):
     p_tip, p_weld = _order(tip), _order(weld)
     print(f"\n{element}: tip {tip[-1]:.6e} m, observed order {p_tip:.2f}; "
           f"weld {weld[-1]:.6e} Pa, observed order {p_weld:.2f}; corner peaks {[f'{v:.3g}' for v in peak]}")
+    record_property("observed_order_tip", round(p_tip, 3))
+    record_property("observed_order_weld", round(p_weld, 3))
     assert abs(tip[-1] / tip[-2] - 1) < 0.005
     assert abs(weld[-1] / weld[-2] - 1) < 0.005
     assert 1.0 < p_tip < 6.0 and 1.0 < p_weld < 6.0
