@@ -52,3 +52,85 @@ def test_inp_reads_back_with_meshio(tmp_path, element, tet, ends):
     assert np.all(vol > 0)
     n_eq = len(re.findall(r"^\*EQUATION", text, flags=re.M))
     assert (n_eq == 1) == (ends == "helical") and (info["equations"] > 0) == (ends == "helical")
+
+
+def _parse_deck(text: str):
+    """Independent minimal reader of the deck: nodes, C3D10 elements, clamped set, equations, loads."""
+    blocks = re.split(r"^\*", text, flags=re.M)
+    nodes, elems, shaft, eqs, loads = {}, [], [], [], []
+    for b in blocks:
+        head, _, body = b.partition("\n")
+        key = head.split(",")[0].strip().upper()
+        rows = [r for r in body.strip().splitlines() if r.strip()]
+        if key == "NODE":
+            for r in rows:
+                i, x, y, z = r.split(",")
+                nodes[int(i)] = (float(x), float(y), float(z))
+        elif key == "ELEMENT":
+            for r in rows:
+                elems.append([int(v) for v in r.split(",")[1:]])
+        elif key == "NSET" and "SHAFT" in head:
+            shaft += [int(v) for r in rows for v in r.split(",")]
+        elif key == "EQUATION":
+            k = 0
+            while k < len(rows):
+                n = int(rows[k])
+                vals = rows[k + 1].split(",")
+                eqs.append([(int(vals[3 * j]), int(vals[3 * j + 1]), float(vals[3 * j + 2])) for j in range(n)])
+                k += 2
+        elif key == "CLOAD":
+            for r in rows:
+                i, d, v = r.split(",")
+                loads.append((int(i), int(d), float(v)))
+    return nodes, elems, shaft, eqs, loads
+
+
+@pytest.mark.parametrize("ends", ["open", "helical"])
+def test_deck_resolves_to_the_same_displacements(tmp_path, ends):
+    """Re-solve the exported C3D10 deck with stock skfem (asm, its own P2 basis, constraints
+    rebuilt from *BOUNDARY and *EQUATION as written): the vertex displacements equal fem.solve's."""
+    from scipy.spatial import cKDTree
+    import scipy.sparse as sps
+    from scipy.sparse.linalg import spsolve
+    from skfem import Basis, ElementTetP2, ElementVector, MeshTet, asm
+    from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+    sm = sector(nr=4, nc=3, nl=2, extent_deg=12.0, tet=True)
+    mat = fem.Material()
+    path = tmp_path / "deck.inp"
+    write_inp(path, sm, mat, LOADS, element="TetP2", ends=ends)
+    nodes, elems, shaft, eqs, loads = _parse_deck(path.read_text())
+    xyz = np.array([nodes[i] for i in sorted(nodes)])
+    corners = np.array(elems)[:, :4] - 1
+    used = np.unique(corners)
+    remap = np.full(xyz.shape[0], -1)
+    remap[used] = np.arange(used.size)
+    m = MeshTet(xyz[used].T, remap[corners].T)
+    vb = Basis(m, ElementVector(ElementTetP2()), intorder=2)
+    k = asm(linear_elasticity(*lame_parameters(mat.youngs_modulus_pa, mat.poisson_ratio)), vb).tocsr()
+    sb = Basis(m, ElementTetP2())
+    dist, node_of_dof = cKDTree(xyz).query(sb.doflocs.T)
+    assert dist.max() < 1e-12
+    dof_of_node = np.empty(xyz.shape[0], dtype=int)
+    dof_of_node[node_of_dof] = np.arange(sb.N)
+    n = 3 * sb.N
+    f = np.zeros(n)
+    for i, d, v in loads:
+        f[3 * dof_of_node[i - 1] + d - 1] += v
+    fixed = np.zeros(n, dtype=bool)
+    for i in shaft:
+        fixed[3 * dof_of_node[i - 1] + np.arange(3)] = True
+    dep = {3 * dof_of_node[e[0][0] - 1] + e[0][1] - 1: e for e in eqs}
+    indep = [j for j in range(n) if not fixed[j] and j not in dep]
+    col = {j: c for c, j in enumerate(indep)}
+    rows, cols, vals = [], [], []
+    for j in indep:
+        rows.append(j), cols.append(col[j]), vals.append(1.0)
+    for j, e in dep.items():
+        for node, d, c in e[1:]:
+            rows.append(j), cols.append(col[3 * dof_of_node[node - 1] + d - 1]), vals.append(-c / e[0][2])
+    t = sps.csr_matrix((vals, (rows, cols)), shape=(n, len(indep)))
+    u = t @ spsolve((t.T @ k @ t).tocsc(), t.T @ f)
+    res = fem.solve(sm, mat, LOADS, element="TetP2", ends=ends)
+    u_vert = u.reshape(-1, 3)[dof_of_node[: sm.mesh.nvertices]]
+    assert np.abs(u_vert - res.displacement_m).max() <= 1e-8 * np.abs(res.displacement_m).max()
