@@ -41,7 +41,7 @@ class StressResult:
     weld_membrane_pa: float
     weld_bending_pa: float
     weld_corner_peak_pa: float         # raw singular corner peak (von Mises): reported, never used
-    max_von_mises_pa: float            # over all quadrature points (includes the corner peak)
+    max_von_mises_pa: float            # over quadrature points and element vertices (includes the corner peak)
     max_principal_pa: float
     peak_away_from_weld_pa: float      # largest von Mises at r - r_i >= 2 t (the worn region)
     displacement_m: np.ndarray         # (n_vertices, 3)
