@@ -131,8 +131,10 @@ def connect_client(backend: Backend):
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
     environ.update(BLAS_ENV)
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+        # loopback only; no dashboard, and the scheduler's HTTP server on a free port
         cluster = LocalCluster(n_workers=backend.n_workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR,
+                               scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
     return Client(cluster), cluster
 
 
