@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from skfem import ElementHex2, ElementHexS2, ElementTetP2
+from skfem import ElementHex2, ElementHexS2, ElementTetP1, ElementTetP2
 
 from .errors import FemError, out_of_range
 
@@ -25,7 +25,8 @@ class ElementSpec:
     inp_nodes: int        # nodes per exported element
 
     def make(self):
-        return {"HexS2": ElementHexS2, "Hex2": ElementHex2, "TetP2": ElementTetP2}[self.name]()
+        return {"HexS2": ElementHexS2, "Hex2": ElementHex2, "TetP2": ElementTetP2,
+                STUDY_TETP1: ElementTetP1}[self.name]()
 
 
 ELEMENTS: dict[str, ElementSpec] = {
@@ -42,8 +43,16 @@ REFUSED: dict[str, str] = {
 }
 
 
+#: Opt-in for the model-ladder study only (cases/study.py measures the locking): never offered
+#: to a case, the CLI or the life loop, which keep refusing "TetP1".
+STUDY_TETP1 = "TetP1:study-only"
+STUDY_ONLY: dict[str, ElementSpec] = {STUDY_TETP1: ElementSpec(STUDY_TETP1, "tet", 2, "C3D4", 4)}
+
+
 def element_spec(name: str) -> ElementSpec:
     """The :class:`ElementSpec` for ``name``; refuse locking and unknown elements."""
+    if name in STUDY_ONLY:
+        return STUDY_ONLY[name]
     if name in REFUSED:
         raise FemError(f"fem.element = {name!r}: refused, {REFUSED[name]}; "
                        f"allowed one of {', '.join(repr(k) for k in ELEMENTS)}")
