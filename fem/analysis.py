@@ -15,12 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementHex1, ElementTetP1, FacetBasis, MeshHex
+from skfem import Basis, ElementHex1, ElementTetP1, MeshHex
 
 from . import assembly
 from .constraints import match_periodic, rotation_z, transformation
 from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
+from .facets import facet_values
 from .loads import Loads, body_load, facet_load
 from .material import Material
 from .recovery import cauchy_stress, displacement_gradient, max_principal, vertex_average, von_mises
@@ -185,7 +186,7 @@ def load_vector(flight_mesh, basis, spec: ElementSpec, material: Material, loads
     fe_body = body_load(basis, loads, material.density_kg_per_m3)
     if fe_body is not None:
         np.add.at(f, edofs.ravel(), fe_body.ravel())
-    fb = FacetBasis(mesh, spec.make(), facets=mesh.boundaries["carrying"], intorder=spec.intorder)
+    fb = facet_values(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
     fe_face = facet_load(fb, loads, g.pitch_m, g.handedness)
     np.add.at(f, assembly.vector_dofs(fb.element_dofs).ravel(), fe_face.ravel())
     return f, fe_body, fe_face, fb
@@ -296,8 +297,7 @@ def _recover(flight_mesh, basis, topo: Topology, material: Material, k, f, u, fe
     ri = g.inner_radius_m
     n_st = 1 if topo.ends != "open" else max(1, int(round(extent * ri / t_root)))
     # stations by the angle of each shaft element's centroid
-    sfb = FacetBasis(mesh, vertex_el, facets=topo.shaft_facets, intorder=2)
-    fac_area = sfb.dx.sum(axis=1)
+    fac_area = facet_values(mesh, vertex_el, topo.shaft_facets, 2).dx.sum(axis=1)
     fac_el = mesh.f2t[0, topo.shaft_facets]
     cen = mesh.p[:, mesh.t[:, se]].mean(axis=1)
     st_el = np.minimum((_angles(cen, flight_mesh.start_rad, g.pitch_m, s, 0.5 * t_root)

@@ -33,11 +33,20 @@ def available() -> list[str]:
     return out
 
 
-def choose(name: str = "auto") -> str:
+#: Below this many unknowns "auto" takes scipy's SuperLU. Measured side by side on helical
+#: sectors (``bench/bench_solvers.py``, docs/benchmarks.md "solver crossover"): SuperLU took
+#: 0.63x PARDISO's time at 330 DOFs and 0.73x at 1,320; PARDISO won from 3,300 DOFs on
+#: (2.8-4.3x). The life loop's 2-degree sector has 330.
+SMALL_DOFS = 2000
+
+
+def choose(name: str = "auto", n_dofs: int | None = None) -> str:
     if name not in SOLVERS:
         raise out_of_range("fem.solver", name, "one of " + ", ".join(repr(s) for s in SOLVERS))
     have = available()
     if name == "auto":
+        if n_dofs is not None and n_dofs < SMALL_DOFS:
+            return "scipy"
         return have[0]
     if name not in have:
         raise out_of_range("fem.solver", name, "one of the installed: " + ", ".join(repr(s) for s in have))
@@ -84,7 +93,7 @@ def _pardiso():
 
 def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto") -> tuple[np.ndarray, str]:
     """Solve K u = f for symmetric positive definite K; return (u, solver name)."""
-    name = choose(solver)
+    name = choose(solver, k.shape[0])
     check_size(k.shape[0])
     if name == "pardiso":
         ps = _pardiso()

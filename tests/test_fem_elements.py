@@ -59,3 +59,9 @@ def test_equilibrium_reaction_balances_applied_load_open_ends():
     assert np.abs(r.reaction_n + r.applied_load_n).max() <= 1e-8 * np.abs(r.applied_load_n).max()
     # and the weld stations together carry the whole radial moment: one station per about t
     assert r.weld.station_stress_pa.size == round(np.radians(30.0) * 0.02 / 0.008)
+
+
+def test_auto_solver_takes_superlu_for_small_systems():
+    """fem.solvers.SMALL_DOFS: the measured crossover (bench/bench_solvers.py)."""
+    assert solvers.choose("auto", n_dofs=330) == "scipy"
+    assert solvers.choose("auto", n_dofs=50_000) == solvers.available()[0]

@@ -155,3 +155,28 @@ def test_resisting_torque_per_turn_matches_assembled_moment():
     t_turn = resisting_torque_per_turn_nm(trac, RI, RA, H)
     assert mz == pytest.approx(t_turn, rel=2e-3)  # right-handed: resisting torque is +z
     assert drive_torque_factor(10 * t_turn, 3.0, trac, RI, RA, H) == pytest.approx(10 * H / 3.0)
+
+
+def test_cached_facet_values_equal_stock_facetbasis_on_a_morphed_mesh():
+    """fem.facets reuses the reference points of the first geometry: on a morphed mesh
+    (same topology, new nodes) it must give what a fresh skfem FacetBasis gives."""
+    import mesh as meshpkg
+    from skfem import ElementHexS2, FacetBasis
+
+    from fem.facets import facet_values
+
+    g = meshpkg.FlightGeometry(0.02, 0.1, 0.15)
+    fm = meshpkg.build_flight(g, meshpkg.ThicknessProfile.constant(0.008), extent_deg=10.0,
+                              radial_elements=4, circumferential_elements=2, engine="numpy")
+    e = ElementHexS2()
+    facet_values(fm.mesh, e, fm.mesh.boundaries["carrying"], 4)  # first geometry fills the cache
+    worn = meshpkg.morph(fm, meshpkg.ThicknessProfile(np.linspace(0.02, 0.1, 9),
+                                                      np.linspace(0.008, 0.003, 9) ** 1.2 / 0.008 ** 0.2))
+    got = facet_values(worn.mesh, e, worn.mesh.boundaries["carrying"], 4)
+    fb = FacetBasis(worn.mesh, e, facets=worn.mesh.boundaries["carrying"], intorder=4)
+    np.testing.assert_allclose(got.global_coordinates(), np.asarray(fb.global_coordinates()), atol=1e-15)
+    np.testing.assert_allclose(got.normals, np.asarray(fb.normals), atol=1e-12)
+    np.testing.assert_allclose(got.dx, fb.dx, rtol=1e-12)
+    for a in range(fb.Nbfun):
+        np.testing.assert_allclose(got.basis[a][0], np.asarray(fb.basis[a][0]), atol=1e-13)
+    np.testing.assert_array_equal(got.tind, fb.tind)

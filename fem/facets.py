@@ -1,0 +1,106 @@
+"""Facet integrals on morphed meshes, without repeating skfem's FacetBasis set-up.
+
+Measured (docs/benchmarks.md, "life loop"): on the 2-degree sector of the life loop, the
+two stock ``FacetBasis`` constructions of one ``fem.solve`` (carrying-face load, shaft
+facet areas) took about half of the whole solve. Almost all of it is
+``MappingIsoparametric.invF``: Newton iterations that locate every facet quadrature point
+in its parent element, twice per construction. Those reference coordinates depend on the
+topology only: the parent element's map restricted to one of its faces is that face's own
+(bilinear or affine) map, whatever the node positions. So they are found once per
+topology and facet set with a stock ``FacetBasis``, and each new geometry (a morphed mesh
+of the life loop) needs only the forward map, its surface Jacobian, and the normals at
+the known reference points: no Newton iterations.
+
+:class:`FacetValues` offers the part of skfem's ``FacetBasis`` interface that
+``fem.loads.facet_load`` and the recovery use (``global_coordinates()``, ``normals``,
+``basis``, ``Nbfun``, ``dx``, ``tind``, ``element_dofs``); tests check it against a
+stock ``FacetBasis`` on a morphed mesh to round-off.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+from skfem import FacetBasis
+
+_CACHE: "OrderedDict[tuple, FacetReference]" = OrderedDict()
+_CACHE_SIZE = 16
+
+
+@dataclass(frozen=True, eq=False)
+class FacetReference:
+    """What depends on the topology only: facets, parents, reference points, basis values."""
+
+    find: np.ndarray          # facet indices
+    tind: np.ndarray          # parent element of each facet
+    X: np.ndarray             # quadrature points on the reference facet (dim - 1, nq)
+    W: np.ndarray             # their weights (nq,)
+    Y: np.ndarray             # the same points in each parent's reference element (dim, nf, nq)
+    n_ref: np.ndarray         # outward reference normal of each facet in its parent (dim, nf)
+    phi: np.ndarray           # parent basis values at Y (nb, nf, nq): mapping-independent for H1
+    element_dofs: np.ndarray  # (nb, nf)
+
+
+@dataclass(frozen=True, eq=False)
+class FacetValues:
+    """Facet quadrature data of one geometry (duck-types skfem's FacetBasis where used)."""
+
+    ref: FacetReference
+    x: np.ndarray             # (dim, nf, nq) global coordinates
+    normals: np.ndarray       # (dim, nf, nq) outward unit normals
+    dx: np.ndarray            # (nf, nq) surface measure times weights
+
+    def global_coordinates(self) -> np.ndarray:
+        return self.x
+
+    @property
+    def basis(self):
+        return [(self.ref.phi[a],) for a in range(self.ref.phi.shape[0])]
+
+    @property
+    def Nbfun(self) -> int:  # noqa: N802 - skfem's name
+        return self.ref.phi.shape[0]
+
+    @property
+    def tind(self) -> np.ndarray:
+        return self.ref.tind
+
+    @property
+    def element_dofs(self) -> np.ndarray:
+        return self.ref.element_dofs
+
+
+def facet_reference(mesh, elem, facets, intorder: int) -> FacetReference:
+    """The cached :class:`FacetReference` (one stock FacetBasis on first use)."""
+    f = np.asarray(facets)
+    key = (hash(mesh.t.tobytes()), mesh.t.shape, hash(f.tobytes()), f.size, type(elem).__name__, intorder)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    fb = FacetBasis(mesh, elem, facets=f, intorder=intorder)
+    mp = fb.mapping
+    y = mp.invF(mp.G(fb.X, find=fb.find), tind=fb.tind)
+    nref_all = mesh.elem.refdom.normals  # (n_faces_of_element, dim)
+    local = np.argmax(mesh.t2f[:, fb.tind] == fb.find[None, :], axis=0)
+    ref = FacetReference(find=fb.find, tind=fb.tind, X=fb.X, W=fb.W, Y=y, n_ref=nref_all[local].T.copy(),
+                         phi=np.stack([np.asarray(fb.basis[a][0]) for a in range(fb.Nbfun)]),
+                         element_dofs=fb.element_dofs)
+    _CACHE[key] = ref
+    if len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return ref
+
+
+def facet_values(mesh, elem, facets, intorder: int) -> FacetValues:
+    """Facet quadrature data of ``mesh``'s current geometry (see the module docstring)."""
+    ref = facet_reference(mesh, elem, facets, intorder)
+    mp = mesh.mapping()
+    x = mp.G(ref.X, find=ref.find)
+    dx = np.abs(mp.detDG(ref.X, find=ref.find)) * ref.W[None, :]
+    inv = mp.invDF(ref.Y, tind=ref.tind)                      # (dim, dim, nf, nq)
+    n = np.einsum("ijkl,ik->jkl", inv, ref.n_ref)             # inverse-transpose of DF on n_ref
+    n /= np.linalg.norm(n, axis=0)
+    return FacetValues(ref=ref, x=x, normals=n, dx=dx)
