@@ -80,3 +80,44 @@ def wear_case(case: Case) -> wear.WearCase:
 def traction_function(case: Case, op: wear.OperatingPoint | None = None):
     """The FEM load ``r -> (pressure_pa, shear_pa)`` for the case (rated point by default)."""
     return wear.traction_function(flight_geometry(case), bulk(case), op or operating_point(case), kinematics(case))
+
+
+# ---------------------------------------------------------------- mesh
+def mesh_geometry(case: Case):
+    """``[flight]`` -> :class:`mesh.FlightGeometry` (pitch 0 allowed: the flat annulus)."""
+    import mesh
+
+    return mesh.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
+                               outer_radius_m=case["flight.outer_radius_m"],
+                               pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"])
+
+
+def geometry_from_case(case: Case):
+    """(FlightGeometry, ThicknessProfile of the new flight, hardfacing thickness or None)."""
+    import mesh
+
+    hf = case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else None
+    return mesh_geometry(case), mesh.ThicknessProfile.constant(case["flight.thickness_m"]), hf
+
+
+def mesh_options_from_case(case: Case) -> dict:
+    """Keyword arguments of ``mesh.build_flight`` from the case's ``[mesh]`` section."""
+    opts = dict(kind=case["mesh.kind"], radial_elements=case["mesh.radial_elements"],
+                circumferential_elements=case["mesh.circumferential_elements"],
+                thickness_layers=case["mesh.thickness_layers"], hardfacing_layers=case["mesh.hardfacing_layers"],
+                radial_grading=case["mesh.radial_grading"], thickness_floor_m=case["mesh.thickness_floor_m"])
+    if case["mesh.sector_deg"] is not None:
+        opts["extent_deg"] = case["mesh.sector_deg"]
+    else:
+        opts["turns"] = case["mesh.turns"]
+    return opts
+
+
+# ---------------------------------------------------------------- fem
+def material(case: Case):
+    """``[material]`` -> :class:`fem.Material`."""
+    import fem
+
+    return fem.Material(youngs_modulus_pa=case["material.youngs_modulus_pa"],
+                        poisson_ratio=case["material.poisson_ratio"],
+                        density_kg_per_m3=case["material.density_kg_per_m3"])

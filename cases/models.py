@@ -154,24 +154,12 @@ def _mean_pressure(traction, ri: float, ra: float) -> float:
     return float(np.dot(w, np.asarray(p) * r) / np.dot(w, r))
 
 
-def _material(case: Case) -> fem.Material:
-    return fem.Material(youngs_modulus_pa=case["material.youngs_modulus_pa"],
-                        poisson_ratio=case["material.poisson_ratio"],
-                        density_kg_per_m3=case["material.density_kg_per_m3"])
-
-
-def mesh_geometry(case: Case) -> mesh.FlightGeometry:
-    return mesh.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
-                               outer_radius_m=case["flight.outer_radius_m"],
-                               pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"])
-
-
 class PlateModel(StructuralModel):
     """Closed-form annular plate at the root thickness (Kirchhoff, ``fem.annular_plate``)."""
 
     def __init__(self, case: Case, load_cases: tuple[LoadCase, ...], choice: ModelChoice):
         self.case, self.load_cases, self.choice = case, load_cases, choice
-        self.material = _material(case)
+        self.material = adapters.material(case)
 
     def evaluate(self, radius_m, thickness_m, keep_fields=False) -> Structure:
         ri, ra = self.case["flight.inner_radius_m"], self.case["flight.outer_radius_m"]
@@ -193,8 +181,9 @@ class FemModel(StructuralModel):
     def __init__(self, case: Case, load_cases: tuple[LoadCase, ...], choice: ModelChoice,
                  thickness_floor_fraction: float = 0.05):
         self.case, self.load_cases, self.choice = case, load_cases, choice
-        self.material = _material(case)
-        self.geometry = mesh_geometry(case)
+        self.material = adapters.material(case)
+        self.solver = case["fem.solver"]
+        self.geometry = adapters.mesh_geometry(case)
         t0 = case["flight.thickness_m"]
         self.floor_m = thickness_floor_fraction * t0
         if choice.name == "sector":
@@ -222,7 +211,8 @@ class FemModel(StructuralModel):
         t1 = time.perf_counter()
         worst = None
         for lc in self.load_cases:
-            res = fem.solve(self.flight_mesh, self.material, lc.loads, ends=self.ends, element=self.choice.element)
+            res = fem.solve(self.flight_mesh, self.material, lc.loads, ends=self.ends, element=self.choice.element,
+                            solver=self.solver)
             if worst is None or res.weld_stress_pa > worst[1].weld_stress_pa:
                 worst = (lc, res, max(res.tip_deflection_m, worst[2] if worst else 0.0))
             else:

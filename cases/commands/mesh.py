@@ -5,32 +5,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..adapters import geometry_from_case, mesh_options_from_case
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "build the helicoid flight mesh of a case (new flight) and write it with meshio"
-
-
-def geometry_from_case(case):
-    """(FlightGeometry, ThicknessProfile, hardfacing thickness or None) of a validated case."""
-    from mesh import FlightGeometry, ThicknessProfile
-
-    geom = FlightGeometry(inner_radius_m=case["flight.inner_radius_m"], outer_radius_m=case["flight.outer_radius_m"],
-                          pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"])
-    hf = case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else None
-    return geom, ThicknessProfile.constant(case["flight.thickness_m"]), hf
-
-
-def mesh_options_from_case(case) -> dict:
-    """Keyword arguments of ``mesh.build_flight`` from the case's [mesh] section."""
-    opts = dict(kind=case["mesh.kind"], radial_elements=case["mesh.radial_elements"],
-                circumferential_elements=case["mesh.circumferential_elements"],
-                thickness_layers=case["mesh.thickness_layers"], hardfacing_layers=case["mesh.hardfacing_layers"],
-                radial_grading=case["mesh.radial_grading"], thickness_floor_m=case["mesh.thickness_floor_m"])
-    if case["mesh.sector_deg"] is not None:
-        opts["extent_deg"] = case["mesh.sector_deg"]
-    else:
-        opts["turns"] = case["mesh.turns"]
-    return opts
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

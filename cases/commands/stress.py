@@ -57,22 +57,12 @@ def parse_model(text: str) -> tuple[str, int]:
 
 def traction_from_case(case):
     """The wear model's carrying-face traction r -> (pressure_pa, shear_pa) of the rated point."""
-    import wear
+    from .. import adapters
 
     if case["flight.pitch_m"] <= 0.0:
         raise CaseError("flight.pitch_m = 0.0: the wear traction needs a helicoid, allowed > 0 "
                         "(or set loads.uniform_pressure_pa for the flat-annulus verification)")
-    flight = wear.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
-                                 outer_radius_m=case["flight.outer_radius_m"],
-                                 pitch_m=case["flight.pitch_m"], thickness_m=case["flight.thickness_m"])
-    bulk = wear.Bulk(density_kg_per_m3=case["bulk.density_kg_per_m3"],
-                     flight_friction_angle_deg=case["bulk.flight_friction_angle_deg"],
-                     shell_friction=case["bulk.shell_friction"],
-                     internal_friction=case["bulk.internal_friction"],
-                     particle_diameter_m=case["bulk.particle_diameter_m"])
-    op = wear.OperatingPoint(speed_rpm=case["operation.speed_rpm"], fill=case["operation.fill"])
-    kin = wear.Kinematics(helix_angle=case["model.helix_angle"], helix_angle_deg=case["model.helix_angle_deg"])
-    return wear.traction_function(flight, bulk, op, kin)
+    return adapters.traction_function(case)
 
 
 def loads_from_case(case):
@@ -113,9 +103,9 @@ def _run_plate(case, loads, note) -> dict:
     ri, ra, t = case["flight.inner_radius_m"], case["flight.outer_radius_m"], case["flight.thickness_m"]
     t0 = time.perf_counter()
     q = _mean_pressure(loads, ri, ra)
-    res = fem.annular_plate(ri, ra, t, q, fem.Material(case["material.youngs_modulus_pa"],
-                                                        case["material.poisson_ratio"],
-                                                        case["material.density_kg_per_m3"]))
+    from ..adapters import material
+
+    res = fem.annular_plate(ri, ra, t, q, material(case))
     warnings = plate_validity_warnings(case["flight.pitch_m"], ri, ra, t)
     for w in warnings:
         print(f"flightlife: warning: {w}", file=sys.stderr)
@@ -131,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
     import fem
     from mesh import build_flight, write_mesh
 
-    from .mesh import geometry_from_case, mesh_options_from_case
+    from ..adapters import geometry_from_case, mesh_options_from_case
+    from ..adapters import material as case_material
 
     case = case_from_args(args)
     name, turns = parse_model(args.model) if args.model else (case["fem.model"], case["fem.turns"])
@@ -141,8 +132,7 @@ def run(args: argparse.Namespace) -> int:
     if name == "plate":
         summary = _run_plate(case, loads, note)
     else:
-        material = fem.Material(case["material.youngs_modulus_pa"], case["material.poisson_ratio"],
-                                case["material.density_kg_per_m3"])
+        material = case_material(case)
         geom, profile, hf = geometry_from_case(case)
         opts = mesh_options_from_case(case)
         opts.pop("turns", None)
