@@ -173,6 +173,10 @@ KEYS: dict[str, Key] = {
            doc="angle of the helical-periodic sector"),
         _k("fem.solver", str, "auto", choices=("auto", "pardiso", "cholmod", "scipy"),
            doc="auto: pypardiso if installed, then scikit-sparse CHOLMOD, else scipy SuperLU"),
+        # ---- accuracy (issue 7; cases.selection) ------------------------------------
+        _k("accuracy.target", float, optional=True, lo=0.0, hi=0.5, lo_open=True,
+           doc="relative error allowed on the weld stress and tip deflection; when set, life and "
+               "stress pick the cheapest model and mesh whose two-level estimate meets it"),
     )
 }
 

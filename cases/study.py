@@ -1,0 +1,343 @@
+"""The model ladder study: error against wall time of every structural model and mesh.
+
+Evaluated on the scene's worn state at failure (``predict_life`` of the case as it is:
+the state of its governing trip). Every point of the ladder (:func:`ladder`) is timed
+and compared with a converged reference:
+
+- the reference is the finest solution of the reference family (helical-periodic sector,
+  HexS2, levels ``cases.selection.LEVELS``), extrapolated by Richardson from its three
+  finest levels when the observed order p = log2(d1 / d2) is sane (monotone differences,
+  0.5 < p < 6; else the finest value itself); the order and the other families' own
+  extrapolations (their spread is the reference's uncertainty) are reported;
+- the weld stress and the tip deflection errors are relative to that reference;
+- the life: the default case's governing criterion (``thickness``) is geometric, so every
+  model predicts the same life by construction; to make the life error informative the
+  study also runs a *tip-deflection-governed variant*: ``failure.max_tip_deflection_m``
+  is set to the reference tip deflection of the flight worn to half the governing life,
+  so the reference model trips at exactly that time (the tip deflection grows
+  monotonically with wear); each point's life is its own ``predict_life`` run of that
+  variant. (A weld-stress variant would be ill-posed here: the weld stress changes by
+  only 3.6 % over the whole life and then falls as the edge wears away.)
+
+The point of the chart is the Pareto front of (wall seconds per evaluation, structural
+error) and where the automatic choice (``cases.selection.select`` at the study target)
+lies on it.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import statistics
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .life import predict_life
+from .loader import Case
+from .models import ModelChoice, load_cases, make_model
+from .selection import ELEMENT_NAMES, LEVELS, Rung, rung_of, select
+
+COLUMNS = ("model", "element", "mesh", "radial_elements", "thickness_layers", "turns", "dofs", "wall_s",
+           "wall_cold_s", "weld_stress_pa", "tip_deflection_m", "weld_error", "tip_error", "error",
+           "life_h", "life_error", "life_tip_h", "life_tip_error", "life_wall_s", "on_front", "chosen",
+           "case_default", "note")
+
+
+@dataclass(frozen=True)
+class Point:
+    """One measured rung."""
+
+    rung: Rung
+    dofs: int
+    wall_s: float          # median wall time of one evaluation (all load cases), topology cached
+    wall_cold_s: float     # the first evaluation (mesh build and topology included)
+    weld_stress_pa: float
+    tip_deflection_m: float
+    life_h: float = math.nan
+    life_tip_h: float = math.nan
+    life_wall_s: float = math.nan
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Reference:
+    weld_stress_pa: float
+    tip_deflection_m: float
+    order_weld: float
+    order_tip: float
+    extrapolated: dict
+    family: str
+    spread: dict            # other families' extrapolations, relative to the reference
+    life_h: float
+    life_tip_h: float
+    tip_limit_m: float
+    state_hours: float
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    points: tuple
+    reference: Reference
+    chosen: Rung
+    case_default: Rung
+    target: float
+    front: tuple           # indices of points on the Pareto front
+    seconds: float
+    quick: bool
+    meta: dict = field(default_factory=dict)
+
+    def errors(self, p: Point) -> dict:
+        ref = self.reference
+        w = abs(p.weld_stress_pa / ref.weld_stress_pa - 1.0)
+        t = abs(p.tip_deflection_m / ref.tip_deflection_m - 1.0)
+        le = abs(p.life_h / ref.life_h - 1.0) if math.isfinite(p.life_h) else math.nan
+        lt = abs(p.life_tip_h / ref.life_tip_h - 1.0) if math.isfinite(p.life_tip_h) else math.inf
+        return {"weld_error": w, "tip_error": t, "error": max(w, t), "life_error": le, "life_tip_error": lt}
+
+    def rows(self) -> list[dict]:
+        out = []
+        for i, p in enumerate(self.points):
+            r = p.rung
+            row = {"model": r.model_label, "element": r.element, "mesh": r.mesh,
+                   "radial_elements": r.radial_elements if r.model != "plate" else "",
+                   "thickness_layers": r.thickness_layers if r.model != "plate" else "",
+                   "turns": r.turns if r.model == "turns" else (1 if r.model == "turn" else ""),
+                   "dofs": p.dofs, "wall_s": p.wall_s, "wall_cold_s": p.wall_cold_s,
+                   "weld_stress_pa": p.weld_stress_pa, "tip_deflection_m": p.tip_deflection_m,
+                   "life_h": p.life_h, "life_tip_h": p.life_tip_h, "life_wall_s": p.life_wall_s,
+                   "on_front": i in self.front, "chosen": r == self.chosen, "case_default": r == self.case_default,
+                   "note": p.note}
+            row.update(self.errors(p))
+            if math.isnan(p.life_tip_h):
+                row["life_tip_error"] = math.nan
+            out.append(row)
+        return out
+
+
+# ---------------------------------------------------------------- the ladder
+def ladder(quick: bool) -> list[Rung]:
+    """Every point: plate, sectors (4 elements, coarse to fine), full turn, open turns."""
+    levels = LEVELS[:3] if quick else LEVELS[:4]
+    out = [Rung("plate", "")]
+    for el in ELEMENT_NAMES:
+        out += [Rung("sector", el, nr, nl) for nr, nl in levels]
+    out.append(Rung("sector", "HexS2", *LEVELS[3 if quick else 4]))   # the reference family's finest
+    if not quick:
+        out.append(Rung("sector", "TetP1", *LEVELS[4]))               # locking persists on the finest mesh
+    out.append(Rung("turn", "HexS2", 5, 1))
+    out += [Rung("turns", "HexS2", 5, 1, n) for n in ((1, 2) if quick else (1, 2, 3))]
+    if not quick:
+        out += [Rung("turn", "HexS2", 10, 2), Rung("turns", "HexS2", 10, 2, 3)]
+    return out
+
+
+def richardson(values) -> tuple[float, float, bool]:
+    """(extrapolated value, observed order, used) from the three finest of a 2x refinement sequence."""
+    f1, f2, f3 = (float(v) for v in values[-3:])
+    d1, d2 = f2 - f1, f3 - f2
+    if d1 == 0.0 or d2 == 0.0 or d1 * d2 < 0.0:
+        return f3, math.nan, False
+    p = math.log2(abs(d1) / abs(d2))
+    if not 0.5 < p < 6.0:
+        return f3, p, False
+    return f3 + d2 / (2.0 ** p - 1.0), p, True
+
+
+def pareto_front(cost, error) -> list[int]:
+    """Indices of the points no other point beats in both cost and error (ties kept), by cost."""
+    cost, error = np.asarray(cost, float), np.asarray(error, float)
+    ok = np.isfinite(cost) & np.isfinite(error)
+    out = []
+    for i in np.flatnonzero(ok):
+        dominated = ok & (cost <= cost[i]) & (error <= error[i]) & ((cost < cost[i]) | (error < error[i]))
+        if not dominated.any():
+            out.append(int(i))
+    return sorted(out, key=lambda i: cost[i])
+
+
+def _measure(case: Case, lcs, rung: Rung, radius, thickness, repeats: int) -> Point:
+    t0 = time.perf_counter()
+    model = make_model(case, lcs, rung.choice(case))
+    s = model.evaluate(radius, thickness, keep_fields=True)
+    cold = time.perf_counter() - t0
+    dofs = 0 if s.fields is None else int(s.fields[1].dofs)
+    times = []
+    for _ in range(repeats):
+        t1 = time.perf_counter()
+        model.evaluate(radius, thickness)
+        times.append(time.perf_counter() - t1)
+    return Point(rung, dofs, statistics.median(times), cold, float(s.weld_stress_pa), float(s.tip_deflection_m))
+
+
+def _life(case: Case, rung: Rung) -> tuple[float, float, float]:
+    """(governing life as the case is, tip-criterion trip of the variant, wall s) of one run."""
+    t0 = time.perf_counter()
+    pred = predict_life(case, choice=rung.choice(case))
+    gov = pred.criteria["thickness"].trip_hours
+    tip = pred.criteria["tip_deflection"].trip_hours
+    return (math.nan if gov is None else gov), (math.nan if tip is None else tip), time.perf_counter() - t0
+
+
+def run_study(case: Case, quick: bool = False, target: float | None = None, life_budget_s: float | None = None,
+              log=None) -> StudyResult:
+    """Measure the ladder on ``case``'s worn state at failure; see the module docstring."""
+    t_all = time.perf_counter()
+    say = log or (lambda msg: None)
+    target = target if target is not None else (case["accuracy.target"] or 0.01)
+    repeats = 3 if quick else 5
+    life_budget_s = life_budget_s if life_budget_s is not None else (1.0 if quick else 60.0)
+    base = predict_life(case)
+    i_fail = base.failure_index()
+    fail = base.history[i_fail]
+    r = base.radius_m
+    say(f"worn state at failure: {fail.hours:,.1f} h ({base.governing_criterion}), t_min "
+        f"{fail.min_thickness_m * 1e3:.2f} mm")
+    lcs = load_cases(case)
+    chosen = select(case, target).choice
+    chosen_rung = rung_of(chosen)
+    case_default = rung_of(ModelChoice.from_case(case))
+    rungs = ladder(quick)
+    for extra in (chosen_rung, case_default):
+        if extra not in rungs:
+            rungs.append(extra)
+    points = []
+    for rung in rungs:
+        p = _measure(case, lcs, rung, r, fail.thickness_m, repeats)
+        say(f"{rung.label:28s} {p.dofs:7d} DOFs {p.wall_s * 1e3:9.1f} ms  weld {p.weld_stress_pa / 1e6:.5f} MPa  "
+            f"tip {p.tip_deflection_m * 1e6:.5f} um")
+        points.append(p)
+
+    # reference: Richardson on the reference family, the others' extrapolations as the spread
+    def family(el):
+        seq = [p for p in points if p.rung.model == "sector" and p.rung.element == el]
+        return sorted(seq, key=lambda p: p.rung.radial_elements)
+
+    ref_fam = family("HexS2")
+    weld_ref, p_weld, _ = richardson([p.weld_stress_pa for p in ref_fam])
+    tip_ref, p_tip, _ = richardson([p.tip_deflection_m for p in ref_fam])
+    spread = {}
+    for el in ("Hex2", "TetP2"):
+        fam = family(el)
+        w, pw, _ = richardson([p.weld_stress_pa for p in fam])
+        t, pt, _ = richardson([p.tip_deflection_m for p in fam])
+        spread[el] = {"weld": w / weld_ref - 1.0, "tip": t / tip_ref - 1.0, "order_weld": pw, "order_tip": pt}
+    say(f"reference: weld {weld_ref / 1e6:.6f} MPa (order {p_weld:.2f}), tip {tip_ref * 1e6:.6f} um "
+        f"(order {p_tip:.2f}); spread {spread}")
+
+    # the tip-governed variant: the reference trips at half the governing life
+    t_half_h = 0.5 * fail.hours
+    from .life import _wear_setup
+    wm, st = _wear_setup(case, r)
+    half = wm.advance(st, t_half_h * 3600.0).axial_thickness_m
+    tips = []
+    for rung in [p.rung for p in ref_fam]:
+        m = make_model(case, lcs, rung.choice(case))
+        tips.append(m.evaluate(r, half).tip_deflection_m)
+    tip_limit, _, _ = richardson(tips)
+    variant = case.with_overrides({"failure.max_tip_deflection_m": tip_limit,
+                                   "life.horizon_factor": min(1000.0, 1.25 * fail.hours / t_half_h)})
+    out = []
+    for p in points:
+        est = p.wall_cold_s + 30 * p.wall_s  # about 30 evaluations per life run
+        if est > life_budget_s and p.rung not in (chosen_rung, case_default, ref_fam[-1].rung):
+            out.append(Point(**{**p.__dict__, "note": f"life not run (about {est:.0f} s > budget "
+                                                     f"{life_budget_s:g} s)"}))
+            continue
+        lh, lt, lw = _life(variant, p.rung)
+        out.append(Point(**{**p.__dict__, "life_h": lh, "life_tip_h": lt, "life_wall_s": lw}))
+        say(f"  life {p.rung.label:24s} {lh:10.2f} h, tip-governed {lt:10.2f} h ({lw:.1f} s)")
+    points = out
+    ref = Reference(weld_stress_pa=weld_ref, tip_deflection_m=tip_ref, order_weld=p_weld, order_tip=p_tip,
+                    extrapolated={"weld": weld_ref != ref_fam[-1].weld_stress_pa,
+                                  "tip": tip_ref != ref_fam[-1].tip_deflection_m},
+                    family=f"sector HexS2, levels {[p.rung.mesh for p in ref_fam]}", spread=spread,
+                    life_h=fail.hours, life_tip_h=t_half_h, tip_limit_m=tip_limit, state_hours=fail.hours)
+    res = StudyResult(points=tuple(points), reference=ref, chosen=chosen_rung, case_default=case_default,
+                      target=target, front=(), seconds=0.0, quick=quick)
+    errs = [res.errors(p)["error"] for p in points]
+    front = tuple(pareto_front([p.wall_s for p in points], errs))
+    return StudyResult(points=tuple(points), reference=ref, chosen=chosen_rung, case_default=case_default,
+                       target=target, front=front, seconds=time.perf_counter() - t_all, quick=quick,
+                       meta={"governing_criterion": base.governing_criterion, "failure_hours": fail.hours})
+
+
+# ---------------------------------------------------------------- outputs
+def write_csv(res: StudyResult, path: Path) -> None:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        for row in res.rows():
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+
+
+def summary(res: StudyResult) -> dict:
+    ref = res.reference
+    rows = res.rows()
+    chosen = next(r for r in rows if r["chosen"])
+    return {"reference": ref.__dict__, "target": res.target, "chosen": res.chosen.label,
+            "chosen_error": chosen["error"], "chosen_wall_s": chosen["wall_s"],
+            "chosen_on_front": chosen["on_front"], "case_default": res.case_default.label,
+            "front": [res.points[i].rung.label for i in res.front], "seconds": res.seconds, "quick": res.quick,
+            **res.meta}
+
+
+MARKERS = {"plate": "s", "sector": "o", "turn": "D", "turns": "^"}
+COLOURS = {"HexS2": "tab:blue", "Hex2": "tab:orange", "TetP2": "tab:green", "TetP1": "tab:red", "": "k"}
+FLOOR = 1e-6
+
+
+def plot(res: StudyResult, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = res.rows()
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    ax = axes[0]
+    for row, p in zip(rows, res.points):
+        ax.loglog(max(p.wall_s, 1e-5), max(row["error"], FLOOR), MARKERS[p.rung.model],
+                  color=COLOURS[p.rung.element], ms=6, alpha=0.85)
+    fr = [res.points[i] for i in res.front]
+    ax.loglog([max(p.wall_s, 1e-5) for p in fr], [max(rows[i]["error"], FLOOR) for i in res.front], "k-",
+              lw=1.2, label="Pareto front")
+    ch = next(i for i, p in enumerate(res.points) if p.rung == res.chosen)
+    ax.loglog(max(res.points[ch].wall_s, 1e-5), max(rows[ch]["error"], FLOOR), "*", ms=20, mfc="none",
+              mec="k", mew=1.5, label=f"automatic choice at target {res.target:g}: {res.chosen.label}")
+    de = next(i for i, p in enumerate(res.points) if p.rung == res.case_default)
+    ax.loglog(max(res.points[de].wall_s, 1e-5), max(rows[de]["error"], FLOOR), "P", ms=13, mfc="none",
+              mec="0.4", label=f"case's fem.* model: {res.case_default.label}")
+    ax.axhline(res.target, color="0.5", ls="--", lw=0.8)
+    ax.set_xlabel("wall time per evaluation (s, all load cases, topology cached)")
+    ax.set_ylabel("relative error, max(weld stress, tip deflection)")
+    ax.set_title(f"structure on the worn flight at {res.reference.state_hours:,.0f} h")
+    for el, c in COLOURS.items():
+        if el:
+            ax.plot([], [], "o", color=c, label=el)
+    for m, mk in MARKERS.items():
+        ax.plot([], [], mk, color="0.5", mfc="none", label=m if m != "turns" else "open turns")
+    ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    ax.grid(True, which="both", alpha=0.3)
+    ax = axes[1]
+    for row, p in zip(rows, res.points):
+        e = row["life_tip_error"]
+        if math.isfinite(p.life_wall_s) and math.isfinite(e):
+            ax.loglog(p.life_wall_s, max(e, FLOOR), MARKERS[p.rung.model], color=COLOURS[p.rung.element], ms=6)
+        elif math.isfinite(p.life_wall_s):
+            ax.loglog(p.life_wall_s, 1.0, "x", color=COLOURS[p.rung.element], ms=6)
+    if math.isfinite(res.points[ch].life_wall_s) and math.isfinite(rows[ch]["life_tip_error"]):
+        ax.loglog(res.points[ch].life_wall_s, max(rows[ch]["life_tip_error"], FLOOR), "*", ms=20, mfc="none",
+                  mec="k", mew=1.5)
+    ax.set_xlabel("wall time of the life run (s)")
+    ax.set_ylabel("relative error of the predicted life")
+    ax.set_title("life, tip-deflection-governed variant (x at 1: never trips)")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"flightlife model ladder study ({'quick' if res.quick else 'full'}); reference "
+                 f"{res.reference.family}, Richardson order weld {res.reference.order_weld:.2f}, "
+                 f"tip {res.reference.order_tip:.2f}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
