@@ -183,7 +183,8 @@ def render_flight(vtu: Path, path: Path, title: str) -> None:
     p.add_mesh(grid, scalars="von_mises_mpa", cmap="turbo", show_edges=False,
                scalar_bar_args={"title": "von Mises (MPa)"})
     p.add_text(title, font_size=10)
-    p.camera_position = "iso"
-    p.camera.elevation = 25
+    # from the side and a little above: the helix's rise over the turn reads clearly
+    p.view_vector((1.0, -1.0, 0.55), viewup=(0.0, 0.0, 1.0))
+    p.camera.zoom(1.05)
     p.screenshot(str(path))
     p.close()
