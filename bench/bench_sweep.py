@@ -27,6 +27,8 @@ import argparse  # noqa: E402
 import dataclasses  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
@@ -77,6 +79,12 @@ def measure(sweep, kind: str, workers: int, runner: str, tmp: Path) -> dict:
            "total_s": round(startup + res.wall_s, 3), "designs_per_s": round(res.designs_per_s, 3),
            "busy": round(float(df["wall_s"].sum()) / (n_proc * res.wall_s), 3),
            "runner_s_per_design": round(float(df["wall_s"].mean()), 4)}
+    # each worker's first design pays the imports and builds the caches (cold start)
+    order = df.sort_values(["worker", "finished_utc"])
+    is_first = ~order["worker"].duplicated()
+    out["first_design_s"] = round(float(order.loc[is_first, "wall_s"].mean()), 3)
+    if (~is_first).any():
+        out["warm_design_s"] = round(float(order.loc[~is_first, "wall_s"].median()), 3)
     phases = [c for c in df.columns if c.startswith("seconds.")]
     if phases:
         tot = float(df["wall_s"].sum())
@@ -91,6 +99,9 @@ def main() -> None:
     ap.add_argument("--runner", default="cases.life:run_design", help="module:function, or 'trivial'")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--backends", default="serial,processes,dask")
+    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)  # one measurement, in a fresh process
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="rounds; each round runs every backend once, interleaved (noisy shared machines)")
     args = ap.parse_args()
 
     from cases.sweep import load_sweep
@@ -101,18 +112,37 @@ def main() -> None:
         sys.path.insert(0, str(HERE))
         runner = "bench_sweep:trivial"
     sweep = subset(load_sweep(args.sweep), args.designs)
+    if args.child:
+        with tempfile.TemporaryDirectory() as tmp:
+            print(json.dumps(measure(sweep, args.child, args.workers, runner, Path(tmp))), flush=True)
+        return
     rows = []
-    with tempfile.TemporaryDirectory() as tmp:
+    for rnd in range(args.repeat):
         for kind in args.backends.split(","):
-            row = measure(sweep, kind, args.workers, runner, Path(tmp))
-            row.update(runner=args.runner, sweep=Path(args.sweep).name, machine=platform.node(),
-                       cores=os.cpu_count())
+            # every measurement in a fresh process: all backends start cold, as a real run does
+            cmd = [sys.executable, __file__, "--child", kind, "--sweep", args.sweep, "--designs",
+                   str(args.designs), "--runner", args.runner, "--workers", str(args.workers)]
+            load_before = os.getloadavg()[0]
+            res = subprocess.run(cmd, check=True, capture_output=True, text=True)
+            row = json.loads(res.stdout.strip().splitlines()[-1])
+            # other users of the machine: a 1-min load average above ~1 on 2 cores means they
+            # hold a core, and 2 workers then share what is left
+            row.update(loadavg_1min_before=round(load_before, 2),
+                       loadavg_1min_after=round(os.getloadavg()[0], 2))
+            row.update(round=rnd, runner=args.runner, sweep=Path(args.sweep).name,
+                       machine=platform.node(), cores=os.cpu_count())
             rows.append(row)
             print(json.dumps(row), flush=True)
-    base = next((r for r in rows if r["backend"] == "serial"), None)
-    if base:
-        print(json.dumps({"bench": "sweep_speedup", "runner": args.runner, **{
-            f"{r['backend']}{r['workers']}": round(base["run_s"] / r["run_s"], 3) for r in rows}}))
+    kinds = list(dict.fromkeys(r["backend"] for r in rows))
+    med = {k: statistics.median(r["run_s"] for r in rows if r["backend"] == k) for k in kinds}
+    best = {k: min(r["run_s"] for r in rows if r["backend"] == k) for k in kinds}
+    n = rows[0]["designs"]
+    summary = {"bench": "sweep_summary", "runner": args.runner, "designs": n, "rounds": args.repeat,
+               "median_designs_per_s": {k: round(n / v, 3) for k, v in med.items()},
+               "best_designs_per_s": {k: round(n / v, 3) for k, v in best.items()}}
+    if "serial" in med:
+        summary["median_speedup"] = {k: round(med["serial"] / v, 3) for k, v in med.items()}
+    print(json.dumps(summary))
 
 
 if __name__ == "__main__":

@@ -84,7 +84,7 @@ def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
                        user_error=int(bool(getattr(type(exc), "user_error", False))))
     row["wall_s"] = time.perf_counter() - t0
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
-    row["finished_utc"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    row["finished_utc"] = datetime.now(timezone.utc).isoformat(timespec="milliseconds")
     return row
 
 
