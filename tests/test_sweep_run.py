@@ -43,6 +43,8 @@ def closed_form(case) -> dict:
     if delay:
         time.sleep(delay)
     n, h, t = case["operation.speed_rpm"], case["flight.pitch_m"], case["flight.thickness_m"]
+    if h == 0.35 and os.environ.get("FLIGHTLIFE_TEST_CRASH") == "1":
+        os._exit(3)  # a hard crash of the worker process (as a segfault in Gmsh would be)
     if h == 0.3:
         raise RuntimeError(f"Gmsh: could not mesh the helicoid at pitch {h}\n(second line)")
     if n == 400.0:
@@ -154,6 +156,26 @@ def test_local_cluster_and_processes_match_serial_and_pin_blas(tmp_path, deadlin
     s = stable(serial).drop(columns="blas_threads")
     assert stable(dask).drop(columns="blas_threads").equals(s)
     assert stable(proc).drop(columns="blas_threads").equals(s)
+
+
+@pytest.mark.slow
+def test_a_design_that_kills_its_dask_worker_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch, deadline):
+    import dask
+
+    monkeypatch.setenv("FLIGHTLIFE_TEST_CRASH", "1")
+    sw = load_sweep(sweep_file(tmp_path, '"flight.pitch_m" = [0.15, 0.35, 0.2]\n"operation.speed_rpm" = [200, 250]\n'))
+    # the LocalCluster's scheduler runs in this process: give up on a design after 1 retry
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        res = run_sweep(sw, tmp_path / "out", backend=Backend("dask", workers=2), runner=RUNNER,
+                        progress=False)
+    assert (res.n_run, res.n_ok, res.n_error) == (6, 4, 2)
+    df = read_results(tmp_path / "out")
+    bad = df[df["flight.pitch_m"] == 0.35]
+    assert set(bad["error_type"]) == {"KilledWorker"} and set(bad["user_error"]) == {0}
+    assert all(e.startswith("a worker process died running this design (a crash, e.g. in Gmsh): "
+                            "Attempted to run task") for e in bad["error"])
+    good = df[df["flight.pitch_m"] != 0.35]
+    assert set(good["status"]) == {"ok"}
 
 
 def _free_port() -> int:

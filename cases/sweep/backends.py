@@ -149,7 +149,10 @@ def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]
                 yield fut.result()
             else:  # the worker died running it (KilledWorker) or the task was lost
                 exc = fut.exception()
-                yield {"design_id": ids[fut.key], "status": "error", "error": one_line(exc),
+                msg = one_line(exc)
+                if type(exc).__name__ == "KilledWorker":
+                    msg = f"a worker process died running this design (a crash, e.g. in Gmsh): {msg}"
+                yield {"design_id": ids[fut.key], "status": "error", "error": msg,
                        "error_type": type(exc).__name__, "user_error": 0}
             fut.release()
     finally:

@@ -59,7 +59,7 @@ def pareto_front(throughput, life) -> list[int]:
     return front[::-1]
 
 
-def life_map(df, kx: str, ky: str, path: Path) -> Path:
+def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
     import numpy as np
 
     plt = _mpl()
@@ -79,6 +79,7 @@ def life_map(df, kx: str, ky: str, path: Path) -> Path:
     ax.set_ylabel(ky)
     ax.set_title("flight life")
     fig.tight_layout()
+    _note(fig, dropped)
     fig.savefig(path)
     plt.close(fig)
     return path
@@ -88,7 +89,7 @@ def _others(df, kx, ky) -> bool:
     return len(df.groupby([kx, ky])) < len(df)
 
 
-def life_vs_key(df, key: str, path: Path) -> Path:
+def life_vs_key(df, key: str, path: Path, dropped: int = 0) -> Path:
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
     groups = df.groupby("governing_criterion") if "governing_criterion" in df.columns else [("life", df)]
@@ -99,12 +100,13 @@ def life_vs_key(df, key: str, path: Path) -> Path:
     ax.legend(title="governing", fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
+    _note(fig, dropped)
     fig.savefig(path)
     plt.close(fig)
     return path
 
 
-def pareto(df, path: Path) -> Path:
+def pareto(df, path: Path, dropped: int = 0) -> Path:
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=110)
     q = df["throughput_kg_per_s"].to_numpy(float) * 3.6  # t/h
@@ -112,14 +114,21 @@ def pareto(df, path: Path) -> Path:
     ax.scatter(q, t, s=16, color="0.6", label="designs")
     front = pareto_front(q, t)
     ax.plot(q[front], t[front], "o-", color="C3", label="Pareto front")
-    ax.set_xlabel("throughput estimate [t/h]  (rho fill pi (r_a^2 - r_i^2) n H / 60)")
+    ax.set_xlabel("throughput estimate [t/h]  (rho fill pi (r_a^2 - r_i^2) v_z)")
     ax.set_ylabel("life [h]")
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
+    _note(fig, dropped)
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def _note(fig, dropped: int) -> None:
+    if dropped:
+        fig.text(0.01, 0.01, f"{dropped} design(s) not drawn: failed, or no failure within the horizon",
+                 fontsize=7, color="0.4")
 
 
 def write_plots(df, swept_keys: Sequence[str], out_dir: str | Path,
@@ -129,10 +138,12 @@ def write_plots(df, swept_keys: Sequence[str], out_dir: str | Path,
     ok = usable(df)
     if ok.empty:
         return []
+    # drawn: ok with a finite life; the others are counted in a footnote
+    dropped = int((df["status"] != "pending").sum()) - len(ok)
     numeric = [k for k in swept_keys if k in ok.columns and ok[k].nunique() > 1]
-    written = [life_vs_key(ok, k, out / f"life_vs_{_slug(k)}.png") for k in numeric]
+    written = [life_vs_key(ok, k, out / f"life_vs_{_slug(k)}.png", dropped) for k in numeric]
     pair = map_keys or (tuple(numeric[:2]) if len(numeric) >= 2 else None)
     if pair:
-        written.append(life_map(ok, pair[0], pair[1], out / "life_map.png"))
-    written.append(pareto(ok, out / "pareto_throughput_life.png"))
+        written.append(life_map(ok, pair[0], pair[1], out / "life_map.png", dropped))
+    written.append(pareto(ok, out / "pareto_throughput_life.png", dropped))
     return written
