@@ -335,15 +335,14 @@ def _step_bound(case: Case, limits: Limits, fastest_axial_rate: float, history: 
                 dt_prev: float) -> float:
     """The largest step (s) the accuracy controls allow.
 
-    While the thickness criterion is open, the fastest-wearing radius may lose at most
+    The fastest-wearing radius that still has material may lose at most
     ``life.max_thickness_step_fraction`` of nominal thickness per step. Every open
     margin may change by at most MARGIN_STEP per step, judged from its rate over the
     last step, and a step grows at most STEP_GROWTH-fold. The wear itself is integrated
     exactly whatever the step (``wear.evolution``); steps only bracket the trips.
     """
-    bounds = [dt_prev * STEP_GROWTH]
-    if "thickness" not in trips:
-        bounds.append(case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_axial_rate)
+    bounds = [dt_prev * STEP_GROWTH,
+              case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_axial_rate]
     steps = [s for s in history if s.kind in ("step", "start")]
     if len(steps) >= 2:
         a, b = steps[-2], steps[-1]

@@ -126,7 +126,7 @@ KEYS: dict[str, Key] = {
         _k("failure.max_tip_deflection_m", float, 0.002, lo=0.0, hi=1.0, lo_open=True,
            doc="outer-edge deflection limit (a fraction of the flight-to-shell clearance)"),
         # ---- life loop (issue 5) ---------------------------------------------------
-        _k("life.max_thickness_step_fraction", float, 0.05, lo=1e-4, hi=0.5,
+        _k("life.max_thickness_step_fraction", float, 0.1, lo=1e-4, hi=0.5,
            doc="largest change of the thinnest point per step, as a fraction of nominal"),
         _k("life.tolerance_hours", float, 0.05, lo=1e-6, hi=1e3, lo_open=True,
            doc="root-finding tolerance on every criterion's trip time"),
