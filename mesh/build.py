@@ -11,7 +11,7 @@ import skfem
 from .errors import MeshError, bad
 from .flightmesh import FlightMesh
 from .geometry import FlightGeometry, ThicknessProfile
-from .grid import (BuildSpec, hardfacing_nodes, hex_connectivity, layer_heights, node_coordinates, radial_grid,
+from .grid import (BuildSpec, graded_radii, hardfacing_nodes, hex_connectivity, layer_heights, node_coordinates, radial_grid,
                    resolve_circumferential, structured_index, subdomains)
 
 KINDS = ("hex", "tet")
@@ -45,6 +45,10 @@ def _kuhn() -> np.ndarray:
 
 
 KUHN_TETS = _kuhn()
+
+
+#: Smallest radial element allowed, as a fraction of the flight width r_a - r_i.
+MIN_RADIAL_FRACTION = 1e-4
 
 
 def _check_int(name: str, v, lo: int, hi: int) -> int:
@@ -98,9 +102,21 @@ def make_spec(geom: FlightGeometry, profile: ThicknessProfile, *, extent_deg, tu
         if tmax >= geom.pitch_m:
             raise bad("thickness_m", tmax, f"(0, {geom.pitch_m:g}) below the pitch when the flight has"
                       " more than one turn (turns would overlap)")
+    n_rad = _check_int("radial_elements", radial_elements, 1, 10000)
+    # a steep grading over many elements makes a sliver at one end: at grading 1.2 and 64
+    # elements the first is 0.14 um wide and skfem's inverse mapping stops converging
+    # (stack-notes / docs/fem.md); refuse it with the fix instead
+    g = float(radial_grading)
+    smallest = float(np.diff(graded_radii(ri, ra, n_rad, g)).min())
+    if smallest < MIN_RADIAL_FRACTION * (ra - ri):
+        fix = g ** (10.0 / n_rad)
+        raise bad("radial_grading", radial_grading,
+                  f"a grading whose smallest of {n_rad} radial elements is at least {MIN_RADIAL_FRACTION:g} of the "
+                  f"flight width (it is {smallest / (ra - ri):.2g})",
+                  f"refine the grading with the mesh, e.g. radial_grading = {fix:.3g} for {n_rad} elements")
     return BuildSpec(
         kind=kind, extent_rad=extent, start_rad=math.radians(start_deg),
-        radial_elements=_check_int("radial_elements", radial_elements, 1, 10000),
+        radial_elements=n_rad,
         circumferential_elements=resolve_circumferential(extent, circumferential_elements),
         thickness_layers=_check_int("thickness_layers", thickness_layers, 1, 1000),
         hardfacing_layers=(0 if hardfacing_thickness_m is None
