@@ -141,6 +141,23 @@ def test_existing_store_needs_resume_and_resume_runs_nothing_twice(tmp_path, cap
     assert "holds 16 designs that are not in sweep.toml" in capsys.readouterr().err
 
 
+def test_one_sweep_per_store_at_a_time(tmp_path):
+    from cases.errors import CaseError
+    from cases.sweep import store
+
+    sw = load_sweep(sweep_file(tmp_path))
+    out = tmp_path / "out"
+    run_sweep(sw, out, backend=Backend("serial"), runner=RUNNER, progress=False)
+    held = store.lock(out)  # as a running sweep holds it
+    try:
+        with pytest.raises(CaseError, match=r"another sweep is running on this store"):
+            run_sweep(sw, out, backend=Backend("serial"), runner=RUNNER, resume=True, progress=False)
+    finally:
+        held.close()
+    assert run_sweep(sw, out, backend=Backend("serial"), runner=RUNNER, resume=True,
+                     progress=False).n_skipped == 16
+
+
 @pytest.mark.slow
 def test_local_cluster_and_processes_match_serial_and_pin_blas(tmp_path, deadline):
     sw = load_sweep(sweep_file(tmp_path))

@@ -109,6 +109,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
             print(f"flightlife sweep: {backend.describe()} ({n} workers connected)", file=sys.stderr)
     try:
         out.mkdir(parents=True, exist_ok=True)
+        lock = store.lock(out)  # one sweep per store at a time; released when this process ends
         conn = store.create(store.store_path(out))
         try:
             store.plan(conn, plan_rows(sweep), {
@@ -116,8 +117,11 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
                 "input_keys": list(sweep.input_keys), "swept_keys": list(sweep.swept_keys),
                 "runner": runner if isinstance(runner, str) else f"{runner.__module__}:{runner.__qualname__}",
                 "n_designs": len(sweep.designs)})
+            status = store.ids_by_status(conn)
             if retry_errors:
-                store.reset(conn, [d.design_id for d in todo])
+                store.reset(conn, [i for i, st in status.items() if st == "error"])
+                status = store.ids_by_status(conn)
+            todo = [d for d in sweep.designs if status[d.design_id] == "pending"]
             tasks = [{"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source,
                       "runner": runner} for d in todo]
             n_ok = n_err = 0
@@ -142,6 +146,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
             wall = time.perf_counter() - t0
         finally:
             conn.close()
+            lock.close()
     finally:
         if own and client is not None:
             client.close()

@@ -43,6 +43,30 @@ def q(name: str) -> str:
     return '"' + name.replace('"', '""') + '"'
 
 
+LOCK_NAME = "results.lock"
+
+
+def lock(out_dir: str | Path):
+    """Hold an exclusive lock on the store's folder (an open file; close it to release).
+
+    ``flock`` is released by the kernel when the process ends, even on SIGKILL, so a
+    killed sweep never leaves a stale lock. Where ``fcntl`` is missing (Windows) no lock
+    is taken.
+    """
+    f = open(Path(out_dir) / LOCK_NAME, "a+")
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        return f
+    try:
+        fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        raise CaseError(f"--out = {str(out_dir)!r}: another sweep is running on this store; "
+                        "allowed: one sweep per --out folder at a time") from None
+    return f
+
+
 def store_path(out_dir: str | Path) -> Path:
     p = Path(out_dir)
     return p if p.suffix == ".sqlite" else p / STORE_NAME
