@@ -6,6 +6,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from cases import load_case
 from cases.errors import CaseError
@@ -187,3 +189,22 @@ def test_pareto_front_exact_set():
     t = [9.0, 7.0, 1.0, 3.0, 8.0, 2.0]
     # (3,1) is beaten by (3,2); (0.5,8) by (1,9); the rest trade throughput for life
     assert sorted(pareto_front(q, t)) == [0, 1, 3, 5]
+
+_SPEEDS = [120.0, 160.0, 200.0, 240.0, 280.0, 320.0, 400.0]
+_FILLS = [0.2, 0.4, 0.6, 0.8, 1.0]
+_PITCHES = [0.1, 0.15, 0.2, 0.3]
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(speeds=st.lists(st.sampled_from(_SPEEDS), min_size=1, max_size=4, unique=True),
+       fills=st.lists(st.sampled_from(_FILLS), min_size=1, max_size=3, unique=True),
+       pitches=st.lists(st.sampled_from(_PITCHES), min_size=1, max_size=3, unique=True))
+def test_grid_expansion_is_exactly_the_product(tmp_path, speeds, fills, pitches):
+    text = ("[grid]\n" + f'"operation.speed_rpm" = {speeds}\n' + f'"operation.fill" = {fills}\n'
+            + f'"flight.pitch_m" = {pitches}\n')
+    sw = load_sweep(write(tmp_path, text))
+    got = [(d.case["operation.speed_rpm"], d.case["operation.fill"], d.case["flight.pitch_m"])
+           for d in sw.designs]
+    assert got == [(n, f, h) for n in speeds for f in fills for h in pitches]
+    assert len({d.design_id for d in sw.designs}) == len(got)
+    assert [d.seq for d in sw.designs] == list(range(len(got)))

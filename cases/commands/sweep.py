@@ -10,8 +10,8 @@ HELP = "run a sweep of designs (grid, list or Latin hypercube) on all cores or a
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("sweep", metavar="SWEEP", help="sweep file (.toml), e.g. cases/sweep_design_check.toml")
-    parser.add_argument("--out", required=True, metavar="DIR",
-                        help="results folder: DIR/results.sqlite and the PNG plots")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="results folder: DIR/results.sqlite and the PNG plots (required unless --dry-run)")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="local worker processes (default: all cores)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
@@ -47,6 +47,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"{d.design_id}{label} " + " ".join(f"{k}={v!r}" for k, v in d.overrides))
         print(f"{len(sweep.designs)} designs; swept: {', '.join(sweep.swept_keys) or '-'}", file=sys.stderr)
         return 0
+    if not args.out:
+        raise CaseError("--out: missing; allowed a results folder, e.g. --out runs/design_check")
     map_keys = None
     if args.map:
         map_keys = tuple(s.strip() for s in args.map.split(","))

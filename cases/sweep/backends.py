@@ -61,7 +61,13 @@ class Backend:
 
     @property
     def n_workers(self) -> int:
-        return self.workers or os.cpu_count() or 1
+        """``workers``, or the cores this process may run on."""
+        if self.workers:
+            return self.workers
+        try:
+            return len(os.sched_getaffinity(0)) or 1
+        except AttributeError:  # pragma: no cover - not Linux
+            return os.cpu_count() or 1
 
     def describe(self) -> str:
         if self.kind == "serial":
