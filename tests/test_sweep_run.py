@@ -274,13 +274,14 @@ def _finished_count(path: Path) -> int:
 
 
 @pytest.mark.slow
-def test_sigkill_mid_run_then_resume_gives_every_design_once(tmp_path, deadline):
+@pytest.mark.parametrize("executor", ["dask", "processes"])
+def test_sigkill_mid_run_then_resume_gives_every_design_once(tmp_path, deadline, executor):
     sf = sweep_file(tmp_path, '"flight.thickness_m" = [0.006, 0.007, 0.008, 0.009]\n'
                               '"operation.speed_rpm" = [100, 150, 200, 250, 300]\n')
     out = tmp_path / "out"
     env = dict(os.environ, FLIGHTLIFE_TEST_DELAY_S="0.25")
     cmd = [sys.executable, "-m", "cases.cli", "sweep", str(sf), "--out", str(out), "--runner", RUNNER,
-           "--executor", "processes", "--workers", "2", "--quiet", "--no-plots"]
+           "--executor", executor, "--workers", "2", "--quiet", "--no-plots"]
     proc = subprocess.Popen(cmd, env=env, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
