@@ -348,3 +348,21 @@ def test_cli_writes_plots_and_summary(tmp_path, capsys):
     assert pngs == ["life_map.png", "life_vs_flight-pitch_m.png", "life_vs_flight-thickness_m.png",
                     "life_vs_operation-speed_rpm.png", "pareto_throughput_life.png"]
     assert all((out / p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+
+
+def test_latin_hypercube_sweep_via_cli_quiet_writes_scatter_map_and_nothing_on_stderr(tmp_path, capsys):
+    (tmp_path / "base.toml").write_text((CASES / "lx200.toml").read_text())
+    sf = tmp_path / "lhs.toml"
+    sf.write_text('base = "base.toml"\n[grid]\n"hardfacing.enabled" = [false, true]\n'
+                  '[lhs]\nsamples = 9\nseed = 7\n[lhs.ranges]\n"flight.pitch_m" = [0.1, 0.25]\n'
+                  '"flight.thickness_m" = [0.006, 0.01]\n')
+    out = tmp_path / "out"
+    # scattered (pitch, thickness) pairs: the map is a scatter coloured by life
+    assert main(["sweep", str(sf), "--out", str(out), "--executor", "serial", "--runner", RUNNER,
+                 "--quiet", "--map", "flight.pitch_m,flight.thickness_m"]) == 0
+    assert capsys.readouterr().err == ""
+    df = read_results(out)
+    assert len(df) == 18 and set(df["status"]) == {"ok"}
+    assert sorted(p.name for p in out.glob("*.png")) == [
+        "life_map.png", "life_vs_flight-pitch_m.png", "life_vs_flight-thickness_m.png",
+        "life_vs_hardfacing-enabled.png", "pareto_throughput_life.png"]

@@ -72,8 +72,9 @@ def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
         for (i, j), v in np.ndenumerate(table.values):
             if np.isfinite(v):
                 ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="w")
-    else:
-        img = ax.scatter(df[kx], df[ky], c=df[LIFE], cmap="viridis", s=30)
+    else:  # scattered designs: one point per (kx, ky) pair, its shortest life
+        worst = df.groupby([kx, ky], as_index=False)[LIFE].min()
+        img = ax.scatter(worst[kx], worst[ky], c=worst[LIFE], cmap="viridis", s=30)
     fig.colorbar(img, ax=ax, label="life [h]" + (" (min over other keys)" if _others(df, kx, ky) else ""))
     ax.set_xlabel(kx)
     ax.set_ylabel(ky)
