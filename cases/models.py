@@ -86,8 +86,13 @@ class ModelChoice:
         return ModelChoice(name=text, **kw)
 
     @staticmethod
-    def from_case(case: Case) -> "ModelChoice":
-        """The case's ``fem.*`` model and its ``mesh.*`` discretisation."""
+    def from_case(case: Case, automatic: bool = True) -> "ModelChoice":
+        """The case's ``fem.*`` model and its ``mesh.*`` discretisation; when the case sets
+        ``accuracy.target`` (and ``automatic``), the cheapest model and mesh whose estimated
+        error meets it (``cases.selection.select``)."""
+        if automatic and case["accuracy.target"] is not None:
+            from .selection import select
+            return select(case).choice
         return ModelChoice(name=case["fem.model"], element=case["fem.element"], turns=case["fem.turns"],
                            sector_deg=case["fem.sector_deg"], radial_elements=case["mesh.radial_elements"],
                            thickness_layers=case["mesh.thickness_layers"],

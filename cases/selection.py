@@ -177,7 +177,11 @@ def scene_states(case: Case) -> list[tuple[str, np.ndarray, np.ndarray]]:
     from .life import _wear_setup
 
     r = np.linspace(case["flight.inner_radius_m"], case["flight.outer_radius_m"], case["life.radial_points"])
-    wm, st = _wear_setup(case, r)
+    new = [("new", r, np.full(r.shape, case["flight.thickness_m"]))]
+    try:
+        wm, st = _wear_setup(case, r)
+    except ValueError:  # a scene without wear (the flat verification annulus): the new flight only
+        return new
     out = [("new", r, st.axial_thickness_m)]
     target = case["failure.min_thickness_fraction"] * case["flight.thickness_m"]
     dt = wm.time_to_thickness(st, target)
@@ -228,15 +232,16 @@ def estimate(case: Case, choice: ModelChoice, target: float | None = None, *, _e
     ev = _ev or _Evaluator(case)
     rung = rung_of(choice)
     if rung.model == "plate":
-        fe = next((r for r in LADDER if max(_estimate_fe(ev, r)[0].values()) <= (target or 0.01)), LADDER[-1])
+        # the FE rung compared with must be several times more accurate than the target itself
+        fe = next((r for r in LADDER if max(_estimate_fe(ev, r)[0].values()) <= 0.25 * (target or 0.01)),
+                  LADDER[-1])
         fe_err, _ = _estimate_fe(ev, fe)
         pv, fv = ev.values(rung), ev.values(fe)
         errs = {q: float(np.max(np.abs(pv[q] - fv[q]) / np.abs(fv[q]))) + fe_err[q] for q in QUANTITIES}
         how = f"two rungs: plate against {fe.label} plus that rung's own estimate"
     else:
         errs, how = _estimate_fe(ev, rung)
-    vals = {q: float(ev.values(rung)[q][-1]) for q in QUANTITIES} if rung.model == "plate" or \
-        rung.model == "sector" else {}
+    vals = {q: float(ev.values(rung)[q][-1]) for q in QUANTITIES} if rung.model in ("plate", "sector") else {}
     return Estimate(choice=choice, relative_error=max(errs.values()), errors=errs, method=how, reason=reason,
                     target=target, values=vals, seconds=time.perf_counter() - t0)
 

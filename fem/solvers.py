@@ -91,16 +91,54 @@ def _pardiso():
     return _PARDISO[0]
 
 
+#: Largest relative residual |K u - f| / |f| (force imbalance over the load) accepted from a
+#: direct solve. Measured: well-posed flight models 1e-10, a plate worn to a quarter of its
+#: thickness 2e-6; elements of aspect ratio 200 give 7e-4, and at 2e4 the answer is silently
+#: wrong by five orders with a residual of 3 (tests/test_stability.py, docs/stability.md).
+RESIDUAL_LIMIT = 1e-4
+
+
+def residual(k: sp.spmatrix, u: np.ndarray, f: np.ndarray) -> float:
+    """Relative residual |K u - f| / |f| (the absolute one when f = 0)."""
+    nf = float(np.linalg.norm(f))
+    r = float(np.linalg.norm(k @ u - f))
+    return r / nf if nf > 0.0 else r
+
+
+def _ill_conditioned(n: int, what: str) -> FemError:
+    return FemError(f"fem.solve residual = {what}: allowed <= {RESIDUAL_LIMIT:g} (relative, {n} DOFs); the system "
+                    f"is ill-conditioned (elements of extreme aspect ratio or a flight worn to a film): refine "
+                    f"radially, use fewer layers through the thickness or raise mesh.thickness_floor_m")
+
+
 def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto") -> tuple[np.ndarray, str]:
-    """Solve K u = f for symmetric positive definite K; return (u, solver name)."""
+    """Solve K u = f for symmetric positive definite K; return (u, solver name).
+
+    The relative residual is checked against ``RESIDUAL_LIMIT``: an ill-conditioned
+    system raises :class:`FemError` instead of returning a wrong answer.
+    """
     name = choose(solver, k.shape[0])
     check_size(k.shape[0])
+    u = _direct(k, f, name)
+    res = residual(k, u, f)
+    if not res <= RESIDUAL_LIMIT:  # also catches nan
+        raise _ill_conditioned(k.shape[0], f"{res:.3g}")
+    return u, name
+
+
+def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
     if name == "pardiso":
         ps = _pardiso()
-        u = ps.solve(sp.triu(k, format="csr"), f)
+        try:
+            u = ps.solve(sp.triu(k, format="csr"), f)
+        except Exception as exc:  # noqa: BLE001 - pypardiso raises a bare Exception on a zero pivot
+            ps.free_memory(everything=True)
+            if "error code" not in str(exc):
+                raise
+            raise _ill_conditioned(k.shape[0], f"not computed (PARDISO: {exc})") from exc
         ps.free_memory(everything=True)  # bounded memory: keep no factorisation between solves
-        return np.asarray(u).ravel(), "pardiso"
+        return np.asarray(u).ravel()
     if name == "cholmod":  # pragma: no cover - not installed here
         from sksparse.cholmod import cholesky
-        return cholesky(sp.csc_matrix(k))(f), "cholmod"
-    return spla.spsolve(sp.csc_matrix(k), f, permc_spec="MMD_AT_PLUS_A"), "scipy"
+        return cholesky(sp.csc_matrix(k))(f)
+    return spla.spsolve(sp.csc_matrix(k), f, permc_spec="MMD_AT_PLUS_A")

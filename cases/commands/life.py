@@ -55,15 +55,18 @@ def run(args: argparse.Namespace) -> int:
     insp = read_inspection(args.inspection, case) if args.inspection else None
     choice = None
     if args.model:
-        base = ModelChoice.from_case(case)
+        base = ModelChoice.from_case(case, automatic=False)
         choice = ModelChoice.parse(args.model, element=base.element, sector_deg=base.sector_deg,
                                    radial_elements=base.radial_elements, thickness_layers=base.thickness_layers,
                                    radial_grading=base.radial_grading)
+    model_error = _model_error(case, choice)  # the automatic choice, or the pinned model's estimate
+    choice = model_error.choice
     out_dir = None if args.no_output else Path(args.out or Path("out") / Path(args.case).stem)
     pred = predict_life(case, inspection=insp, choice=choice, keep_fields=out_dir is not None,
                         progress=not (args.quiet or args.json) and sys.stderr.isatty())
     extra = {"case": case.to_dict(), "case_file": str(args.case), "overrides": list(args.overrides),
              "inspection": str(args.inspection) if args.inspection else None, "versions": versions()}
+    extra["model_error"] = model_error.summary()
     if out_dir is not None:
         extra["seconds"] = dict(pred.seconds)
         extra["seconds"]["outputs"] = _write_outputs(pred, out_dir, extra)
@@ -74,7 +77,28 @@ def run(args: argparse.Namespace) -> int:
         print_json(body)
     else:
         _print(pred, out_dir)
+        print(_describe_error(model_error))
     return 0
+
+
+def _model_error(case, choice):
+    """``cases.selection``: the cheapest model meeting ``accuracy.target`` when the case sets one
+    and no model is pinned; otherwise the estimated error of the pinned (or fem.*) model."""
+    from ..models import ModelChoice
+    from ..selection import estimate, select
+
+    if choice is None and case["accuracy.target"] is not None:
+        return select(case)
+    return estimate(case, choice or ModelChoice.from_case(case, automatic=False), case["accuracy.target"])
+
+
+def _describe_error(est) -> str:
+    e = est.errors
+    text = (f"estimated model error {est.relative_error:.2%} (weld stress {e['weld_stress_pa']:.2%}, tip deflection "
+            f"{e['tip_deflection_m']:.2%}; {est.method})")
+    if est.target is not None:
+        text += f"; target {est.target:.2%} {'met' if est.meets_target else 'NOT met'}"
+    return text
 
 
 def _write_outputs(pred, out_dir: Path, extra: dict) -> float:

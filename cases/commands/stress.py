@@ -129,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
     element = args.element or case["fem.element"]
     fem.element_spec(element)  # refuse TetP1 before any work
     loads, note = loads_from_case(case)
+    case, name, turns, element, model_error = _model_error(case, args, name, turns, element)
     if name == "plate":
         summary = _run_plate(case, loads, note)
     else:
@@ -167,9 +168,15 @@ def run(args: argparse.Namespace) -> int:
             from fem.inp import write_inp
             info = write_inp(args.inp, fm, material, loads, element=element, ends=ends)
             summary["inp"] = {"path": str(args.inp), **info}
+    summary["model_error"] = model_error.summary()
     if args.json:
         print_json(summary)
     else:
+        e = model_error.errors
+        print(f"estimated model error {model_error.relative_error:.2%} (weld stress {e['weld_stress_pa']:.2%}, "
+              f"tip deflection {e['tip_deflection_m']:.2%}; {model_error.method})"
+              + ("" if model_error.target is None else
+                 f"; target {model_error.target:.2%} {'met' if model_error.meets_target else 'NOT met'}"))
         print(f"model {summary['model']}, element {summary['element']}, {summary['dofs']} DOFs, "
               f"solver {summary['solver']} ({summary['load_case']}, factor {summary['load_factor']:g})")
         print(f"tip deflection   {summary['tip_deflection_m'] * 1e6:10.4f} um")
@@ -180,3 +187,24 @@ def run(args: argparse.Namespace) -> int:
         print(f"max von Mises    {summary['max_von_mises_pa'] / 1e6:10.4f} MPa")
         print("seconds " + ", ".join(f"{k} {v:.3f}" for k, v in summary["seconds"].items()))
     return 0
+
+
+def _model_error(case, args, name: str, turns: int, element: str):
+    """``cases.selection``: with ``accuracy.target`` and no ``--model``/``--element``, the cheapest
+    model and mesh meeting it (the case's mesh keys set to it); otherwise the estimated error of
+    the model asked for. Returns (case, name, turns, element, Estimate)."""
+    from ..models import ModelChoice
+    from ..selection import estimate, select
+
+    if case["accuracy.target"] is not None and not args.model and not args.element:
+        est = select(case)
+        c = est.choice
+        case = case.with_overrides({"mesh.radial_elements": c.radial_elements,
+                                    "mesh.thickness_layers": c.thickness_layers,
+                                    "mesh.radial_grading": c.radial_grading})
+        return case, c.name, c.turns, c.element, est
+    base = ModelChoice.from_case(case, automatic=False)
+    choice = ModelChoice(name=name, element=element, turns=turns, sector_deg=base.sector_deg,
+                         radial_elements=base.radial_elements, thickness_layers=base.thickness_layers,
+                         radial_grading=base.radial_grading)
+    return case, name, turns, element, estimate(case, choice, case["accuracy.target"])
