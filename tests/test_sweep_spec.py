@@ -208,3 +208,18 @@ def test_grid_expansion_is_exactly_the_product(tmp_path, speeds, fills, pitches)
     assert got == [(n, f, h) for n in speeds for f in fills for h in pitches]
     assert len({d.design_id for d in sw.designs}) == len(got)
     assert [d.seq for d in sw.designs] == list(range(len(got)))
+
+
+def test_life_map_table_is_the_worst_case_over_the_other_keys():
+    import pandas as pd
+
+    from cases.sweep.plots import is_grid, map_table
+
+    df = pd.DataFrame({"a": [1, 1, 1, 1, 2, 2, 2], "b": [10, 10, 20, 20, 10, 10, 20],
+                       "c": [0, 1, 0, 1, 0, 1, 0], "life_hours": [5.0, 3.0, 7.0, 9.0, 4.0, 6.0, 2.0]})
+    t = map_table(df, "a", "b")
+    assert {(a, b): t.loc[b, a] for a in (1, 2) for b in (10, 20)} == {
+        (1, 10): 3.0, (1, 20): 7.0, (2, 10): 4.0, (2, 20): 2.0}
+    assert is_grid(t)
+    scattered = pd.DataFrame({"a": [0.1, 0.2, 0.3], "b": [1.0, 3.0, 2.0], "life_hours": [1.0, 2.0, 3.0]})
+    assert not is_grid(map_table(scattered, "a", "b"))  # 3 of 9 cells filled

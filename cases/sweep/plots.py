@@ -59,13 +59,24 @@ def pareto_front(throughput, life) -> list[int]:
     return front[::-1]
 
 
+def map_table(df, kx: str, ky: str):
+    """The life map's data: the shortest life for each (kx, ky) pair, as a pivot table
+    (rows ky, columns kx; NaN where no design has that pair)."""
+    return df.pivot_table(index=ky, columns=kx, values=LIFE, aggfunc="min")
+
+
+def is_grid(table) -> bool:
+    """Draw as a heat map: at most 400 cells, at least half of them filled."""
+    return table.size <= 400 and bool(table.notna().values.mean() >= 0.5)
+
+
 def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
     import numpy as np
 
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=110)
-    table = df.pivot_table(index=ky, columns=kx, values=LIFE, aggfunc="min")
-    if table.size <= 400 and table.notna().values.mean() >= 0.5:
+    table = map_table(df, kx, ky)
+    if is_grid(table):
         img = ax.imshow(table.values, origin="lower", aspect="auto", cmap="viridis")
         ax.set_xticks(range(table.shape[1]), [f"{v:g}" for v in table.columns])
         ax.set_yticks(range(table.shape[0]), [f"{v:g}" for v in table.index])
@@ -73,7 +84,7 @@ def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
             if np.isfinite(v):
                 ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="w")
     else:  # scattered designs: one point per (kx, ky) pair, its shortest life
-        worst = df.groupby([kx, ky], as_index=False)[LIFE].min()
+        worst = table.stack().rename(LIFE).reset_index()
         img = ax.scatter(worst[kx], worst[ky], c=worst[LIFE], cmap="viridis", s=30)
     fig.colorbar(img, ax=ax, label="life [h]" + (" (min over other keys)" if _others(df, kx, ky) else ""))
     ax.set_xlabel(kx)
