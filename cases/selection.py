@@ -283,3 +283,34 @@ def select(case: Case, target: float | None = None) -> Estimate:
     else:
         best = replace(best, reason=why + f"; no rung met the target {target:g}: the finest is used")
     return replace(best, seconds=time.perf_counter() - t0)
+
+
+#: Criteria whose demand is a structural result, and the quantity of the estimate behind it.
+STRUCTURAL = {"weld_stress": "weld_stress_pa", "tip_deflection": "tip_deflection_m", "peak_stress": None}
+
+
+def life_error(pred, est: Estimate) -> float | None:
+    """Estimated relative error of ``pred.life_hours`` due to the structural model's error.
+
+    A geometric governing criterion (thickness, edge recession) does not depend on the
+    structural model: 0. A structural one trips when its margin m = 1 - D / C reaches 0;
+    a relative error e of the demand D moves the trip by e / |dm/dt| (first order), so the
+    life's relative error is e / (life |dm/dt|), the slope taken over the steps that
+    bracket the trip. It is large when the demand changes slowly with wear.
+    """
+    gov = pred.governing_criterion
+    if gov is None or pred.life_hours is None:
+        return None
+    if gov not in STRUCTURAL:
+        return 0.0
+    q = STRUCTURAL[gov]
+    e = est.errors[q] if q else est.relative_error
+    steps = [s for s in pred.history if s.kind in ("start", "step")]
+    before = [s for s in steps if s.hours <= pred.life_hours]
+    after = [s for s in steps if s.hours > pred.life_hours]
+    if not before or not after:
+        return math.inf
+    a, b = before[-1], after[0]
+    slope = abs(b.margins[gov] - a.margins[gov]) / (b.hours - a.hours)
+    span = pred.life_hours - pred.start_hours
+    return math.inf if slope == 0.0 or span <= 0.0 else e / (span * slope)

@@ -99,3 +99,24 @@ def test_life_and_stress_report_the_choice_and_its_error(capsys):
     assert body["element"] == "TetP2" and body["model_error"]["model"] == "sector TetP2 20x4"
     assert main(["life", lx, "--no-output", "--set", "accuracy.target=0.0"]) == 2
     assert "accuracy.target" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_life_error_estimate_of_a_structurally_governed_life():
+    """Tip-deflection-governed variant: the first-order life error from the model estimate
+    (model error / (life |dm/dt|)) against the life of a mesh 4x finer."""
+    from cases.life import predict_life
+    from cases.selection import life_error
+
+    case = load_case(CASES / "lx200.toml", ["failure.max_tip_deflection_m=4.4e-6"])
+    est = select(case, TARGET)
+    coarse = predict_life(case, choice=est.choice)
+    fine = predict_life(case, choice=Rung("sector", "TetP2", 40, 8).choice(case))
+    assert coarse.governing_criterion == fine.governing_criterion == "tip_deflection"
+    predicted = life_error(coarse, est)
+    actual = abs(coarse.life_hours / fine.life_hours - 1)
+    print(f"\nlife {coarse.life_hours:.1f} h vs {fine.life_hours:.1f} h: actual {actual:.3%}, estimated {predicted:.3%}")
+    assert 0.05 < actual < predicted < 2.0 * actual  # amplified ~18x over the 1 % model error, and caught
+    # a geometric criterion: the life does not depend on the structural model
+    plain = load_case(CASES / "lx200.toml")
+    assert life_error(predict_life(plain, choice=est.choice), est) == 0.0

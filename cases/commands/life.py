@@ -66,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
                         progress=not (args.quiet or args.json) and sys.stderr.isatty())
     extra = {"case": case.to_dict(), "case_file": str(args.case), "overrides": list(args.overrides),
              "inspection": str(args.inspection) if args.inspection else None, "versions": versions()}
-    extra["model_error"] = model_error.summary()
+    from ..selection import life_error
+    extra["model_error"] = {**model_error.summary(), "life_relative_error": life_error(pred, model_error)}
     if out_dir is not None:
         extra["seconds"] = dict(pred.seconds)
         extra["seconds"]["outputs"] = _write_outputs(pred, out_dir, extra)
@@ -78,6 +79,10 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print(pred, out_dir)
         print(_describe_error(model_error))
+        le = extra["model_error"]["life_relative_error"]
+        if le is not None:
+            print(f"estimated life error from the model: {le:.2%}" + (" (geometric criterion: independent of the "
+                  "structural model)" if le == 0.0 else " (first order: model error / (life x |d margin / dt|))"))
     return 0
 
 
