@@ -223,3 +223,10 @@ def test_life_map_table_is_the_worst_case_over_the_other_keys():
     assert is_grid(t)
     scattered = pd.DataFrame({"a": [0.1, 0.2, 0.3], "b": [1.0, 3.0, 2.0], "life_hours": [1.0, 2.0, 3.0]})
     assert not is_grid(map_table(scattered, "a", "b"))  # 3 of 9 cells filled
+
+
+def test_log_scale_only_for_lives_spanning_more_than_20x():
+    from cases.sweep.plots import wide
+
+    assert wide([100.0, 2001.0]) and not wide([100.0, 2000.0])
+    assert not wide([float("nan"), 5.0]) and not wide([0.0, 1.0, 15.0])

@@ -30,6 +30,15 @@ def _mpl():
     return plt
 
 
+def wide(values) -> bool:
+    """Life spanning more than a factor 20: draw it on a log scale."""
+    import numpy as np
+
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v) & (v > 0)]
+    return v.size > 1 and v.max() / v.min() > 20.0
+
+
 def _slug(key: str) -> str:
     return key.replace(".", "-")
 
@@ -76,8 +85,11 @@ def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=110)
     table = map_table(df, kx, ky)
+    from matplotlib.colors import LogNorm, Normalize
+
+    norm = LogNorm() if wide(table.values.ravel()) else Normalize()
     if is_grid(table):
-        img = ax.imshow(table.values, origin="lower", aspect="auto", cmap="viridis")
+        img = ax.imshow(table.values, origin="lower", aspect="auto", cmap="viridis", norm=norm)
         ax.set_xticks(range(table.shape[1]), [f"{v:g}" for v in table.columns])
         ax.set_yticks(range(table.shape[0]), [f"{v:g}" for v in table.index])
         for (i, j), v in np.ndenumerate(table.values):
@@ -85,7 +97,7 @@ def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
                 ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="w")
     else:  # scattered designs: one point per (kx, ky) pair, its shortest life
         worst = table.stack().rename(LIFE).reset_index()
-        img = ax.scatter(worst[kx], worst[ky], c=worst[LIFE], cmap="viridis", s=30)
+        img = ax.scatter(worst[kx], worst[ky], c=worst[LIFE], cmap="viridis", s=30, norm=norm)
     fig.colorbar(img, ax=ax, label="life [h]" + (" (min over other keys)" if _others(df, kx, ky) else ""))
     ax.set_xlabel(kx)
     ax.set_ylabel(ky)
@@ -107,6 +119,8 @@ def life_vs_key(df, key: str, path: Path, dropped: int = 0) -> Path:
     groups = df.groupby("governing_criterion") if "governing_criterion" in df.columns else [("life", df)]
     for name, g in groups:
         ax.scatter(g[key], g[LIFE], s=18, label=str(name))
+    if wide(df[LIFE]):
+        ax.set_yscale("log")
     ax.set_xlabel(key)
     ax.set_ylabel("life [h]")
     ax.legend(title="governing", fontsize=7)
@@ -126,6 +140,8 @@ def pareto(df, path: Path, dropped: int = 0) -> Path:
     ax.scatter(q, t, s=16, color="0.6", label="designs")
     front = pareto_front(q, t)
     ax.plot(q[front], t[front], "o-", color="C3", label="Pareto front")
+    if wide(t):
+        ax.set_yscale("log")
     ax.set_xlabel("throughput estimate [t/h]  (rho fill pi (r_a^2 - r_i^2) v_z)")
     ax.set_ylabel("life [h]")
     ax.legend()
