@@ -318,6 +318,9 @@ def test_sigkill_mid_run_then_resume_gives_every_design_once(tmp_path, deadline,
     (["--scheduler", "tcp://127.0.0.1:70000"], r"PORT in \[1, 65535\]"),
     (["--workers", "0"], r"^flightlife: error: --workers = 0: allowed a whole number >= 1$"),
     (["--map", "flight.pitch_m,bulk.shell_friction"], r"^flightlife: error: --map = "),
+    (["--retry-errors"], r"^flightlife: error: --retry-errors: allowed only with --resume$"),
+    (["--executor", "processes", "--scheduler", "tcp://127.0.0.1:8786"],
+     r"^flightlife: error: --executor = 'processes': allowed only 'dask' with --scheduler$"),
 ])
 def test_bad_cli_inputs_are_one_line_exit_2_and_write_nothing(tmp_path, capsys, extra, match):
     out = tmp_path / "out"
