@@ -153,8 +153,11 @@ def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]
         for fut in dask_completed(futures):
             if fut.status == "finished":
                 yield fut.result()
-            else:  # the worker died running it (KilledWorker) or the task was lost
-                exc = fut.exception()
+            else:  # the worker died running it (KilledWorker), or the task was lost or cancelled
+                try:
+                    exc = fut.exception()
+                except BaseException as cancelled:  # noqa: BLE001 - CancelledError has no exception()
+                    exc = cancelled
                 msg = one_line(exc)
                 if type(exc).__name__ == "KilledWorker":
                     msg = f"a worker process died running this design (a crash, e.g. in Gmsh): {msg}"
