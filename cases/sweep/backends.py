@@ -156,7 +156,9 @@ def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]
             else:  # the worker died running it (KilledWorker), or the task was lost or cancelled
                 try:
                     exc = fut.exception()
-                except BaseException as cancelled:  # noqa: BLE001 - CancelledError has no exception()
+                except (KeyboardInterrupt, SystemExit):
+                    raise
+                except BaseException as cancelled:  # noqa: BLE001 - a cancelled future raises CancelledError
                     exc = cancelled
                 msg = one_line(exc)
                 if type(exc).__name__ == "KilledWorker":
