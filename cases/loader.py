@@ -179,6 +179,16 @@ def _duty(raw: Any, values: dict[str, Any]) -> tuple[tuple[DutyPoint, ...], bool
     return tuple(points), True
 
 
+def read_toml(path: Path, what: str) -> dict:
+    """A TOML file as a dict; a missing or malformed file is one line naming ``what``."""
+    if not path.is_file():
+        raise CaseError(f"{what} = {str(path)!r}: allowed an existing .toml file")
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{what} = {str(path)!r}: not valid TOML ({exc})") from None
+
+
 def read_nested(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
     """A case file as a nested dict, with ``base = "other.toml"`` resolved.
 
@@ -187,12 +197,7 @@ def read_nested(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
     base's schedule whole.
     """
     p = Path(path)
-    if not p.is_file():
-        raise CaseError(f"case file = {str(p)!r}: allowed an existing .toml file")
-    try:
-        nested = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"case file = {str(p)!r}: not valid TOML ({exc})") from None
+    nested = read_toml(p, "case file")
     base = nested.pop("base", None)
     if base is None:
         return nested

@@ -33,13 +33,12 @@ reference row) are one design; their labels are joined with ``/``.
 from __future__ import annotations
 
 import itertools
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import CaseError
-from ..loader import Case, load_case
+from ..loader import Case, load_case, read_toml
 from ..schema import KEYS
 from .ids import design_id
 
@@ -163,12 +162,7 @@ def load_sweep(path: str | Path) -> Sweep:
     """Parse a sweep file and validate every design; raise :class:`CaseError` on any problem."""
     p = Path(path)
     where = p.name
-    if not p.is_file():
-        raise CaseError(f"sweep file = {str(p)!r}: allowed an existing .toml file")
-    try:
-        raw = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"sweep file = {str(p)!r}: not valid TOML ({exc})") from None
+    raw = read_toml(p, "sweep file")
     for k in raw:
         if k not in TOP_KEYS:
             raise _err(where, f"{k}: unknown key; allowed: {', '.join(TOP_KEYS)}")
