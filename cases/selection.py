@@ -8,8 +8,10 @@ worn to the thickness limit, from the wear model alone, which needs no structure
 
     e_h ~ |f_h - f_h/2| / |f_h/2| * 2^p / (2^p - 1),   p = ASSUMED_ORDER = 1.5
 
-(Richardson's estimate of the error of f_h for an order-p method; 1.5 is below every
-order observed on this flight, docs/study.md, so the estimate errs on the safe side),
+(Richardson's estimate of the error of f_h for an order-p method; the orders observed on
+this flight are 1.6-2.1 on the levels the choice uses, 5x1 to 40x8, and fall to 1.4 for
+the tip deflection on the finest, 20x4-80x16, where the clamp-corner singularity sets
+the rate: docs/study.md),
 for the weld stress and the tip deflection, the worst of the two quantities and states.
 
 A scene with features a cheap model cannot represent gets a richer model family:
@@ -104,7 +106,7 @@ def rung_of(choice: ModelChoice) -> Rung:
                 choice.turns if choice.name == "turns" else 1)
 
 
-#: Order assumed in the two-level estimate (observed on the LX-200 flight: 1.6-2.1, docs/study.md).
+#: Order assumed in the two-level estimate (observed on the LX-200 flight: 1.6-2.1 on 5x1..40x8, 1.4 finer).
 ASSUMED_ORDER = 1.5
 #: Richardson factor 2^p / (2^p - 1) that turns |f_h - f_h/2| into an estimate of f_h's error.
 RICHARDSON_FACTOR = 2.0 ** ASSUMED_ORDER / (2.0 ** ASSUMED_ORDER - 1.0)

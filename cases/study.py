@@ -296,7 +296,7 @@ def plot(res: StudyResult, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     rows = res.rows()
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
     ax = axes[0]
     for row, p in zip(rows, res.points):
         ax.loglog(max(p.wall_s, 1e-5), max(row["error"], FLOOR), MARKERS[p.rung.model],
@@ -319,7 +319,7 @@ def plot(res: StudyResult, path: Path) -> None:
             ax.plot([], [], "o", color=c, label=el)
     for m, mk in MARKERS.items():
         ax.plot([], [], mk, color="0.5", mfc="none", label=m if m != "turns" else "open turns")
-    ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    handles, labels = ax.get_legend_handles_labels()
     ax.grid(True, which="both", alpha=0.3)
     ax = axes[1]
     for row, p in zip(rows, res.points):
@@ -338,6 +338,7 @@ def plot(res: StudyResult, path: Path) -> None:
     fig.suptitle(f"flightlife model ladder study ({'quick' if res.quick else 'full'}); reference "
                  f"{res.reference.family}, Richardson order weld {res.reference.order_weld:.2f}, "
                  f"tip {res.reference.order_tip:.2f}", fontsize=9)
-    fig.tight_layout()
+    fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0.0, 0.1, 1.0, 0.96))
     fig.savefig(path, dpi=110)
     plt.close(fig)
