@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from skfem import FacetBasis
 
+from .errors import FemError
+
 _CACHE: "OrderedDict[tuple, FacetReference]" = OrderedDict()
 _CACHE_SIZE = 16
 
@@ -80,9 +82,16 @@ def facet_reference(mesh, elem, facets, intorder: int) -> FacetReference:
     if hit is not None:
         _CACHE.move_to_end(key)
         return hit
-    fb = FacetBasis(mesh, elem, facets=f, intorder=intorder)
-    mp = fb.mapping
-    y = mp.invF(mp.G(fb.X, find=fb.find), tind=fb.tind)
+    try:
+        fb = FacetBasis(mesh, elem, facets=f, intorder=intorder)
+        mp = fb.mapping
+        y = mp.invF(mp.G(fb.X, find=fb.find), tind=fb.tind)
+    except Exception as exc:  # skfem raises a bare Exception when its Newton iteration fails
+        if "Newton" not in str(exc):
+            raise
+        raise FemError("mesh elements = degenerate: allowed elements that skfem can invert (its Newton "
+                       "iteration for the facet points failed); the flight is worn to a film or an element "
+                       "is a sliver: raise mesh.thickness_floor_m or coarsen the layers") from None
     nref_all = mesh.elem.refdom.normals  # (n_faces_of_element, dim)
     local = np.argmax(mesh.t2f[:, fb.tind] == fb.find[None, :], axis=0)
     ref = FacetReference(find=fb.find, tind=fb.tind, X=fb.X, W=fb.W, Y=y, n_ref=nref_all[local].T.copy(),

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from skfem import Basis, ElementHex1, ElementTetP1, FacetBasis, Functional
+import numpy as np
+from skfem import Basis, ElementHex1, ElementTetP1, Functional
+from skfem.quadrature import get_quadrature
 
 from .flightmesh import FlightMesh
 
@@ -20,5 +22,14 @@ def mesh_volume_m3(fm: FlightMesh, subdomain: str | None = None) -> float:
 
 
 def face_area_m2(fm: FlightMesh, name: str) -> float:
-    """Area of the boundary ``name`` (carrying, underside, shaft, outer, start, end)."""
-    return float(_ONE.assemble(FacetBasis(fm.mesh, _element(fm), facets=fm.mesh.boundaries[name], intorder=3)))
+    """Area of the boundary ``name`` (carrying, underside, shaft, outer, start, end).
+
+    The surface Jacobian of each facet's own map, integrated by quadrature on the
+    reference facet. (skfem's FacetBasis would also locate every quadrature point in
+    the parent element by Newton iterations, which an area does not need and which stop
+    converging on films thinner than about 0.1 mm.)
+    """
+    m = fm.mesh
+    x, w = get_quadrature(m.brefdom, 3)
+    jac = m.mapping().detDG(x, find=m.boundaries[name])
+    return float((np.abs(jac) * w[None, :]).sum())
