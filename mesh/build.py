@@ -175,7 +175,14 @@ def build_with_spec(geom: FlightGeometry, profile: ThicknessProfile, spec: Build
     if spec.engine == "gmsh":
         from .gmsh_engine import gmsh_topology
 
-        index, hexes, layer = gmsh_topology(geom, spec, radii, heights)
+        try:
+            index, hexes, layer = gmsh_topology(geom, spec, radii, heights)
+        except Exception as exc:  # gmsh raises a bare Exception; the engine's own checks RuntimeError
+            if isinstance(exc, MeshError):
+                raise
+            raise MeshError(f"mesh (gmsh engine): {str(exc).splitlines()[0]}: allowed a geometry Gmsh can "
+                            f"mesh; try engine 'numpy' or a thicker plate (thinnest "
+                            f"{float(heights[:, -1].min()):g} m)") from None
     else:
         index = structured_index(radii.size, spec)
         hexes, layer = hex_connectivity(radii.size, spec)
