@@ -80,8 +80,8 @@ class ModelChoice:
                 n = int(text.split(":", 1)[1])
             except ValueError:
                 n = 0
-            if not 1 <= n <= 20:
-                raise CaseError(f"--model = {text!r}: allowed turns:N with N a whole number in [1, 20]")
+            if not 1 <= n <= 100:
+                raise CaseError(f"--model = {text!r}: allowed sector, turn, turns:N (N in 1..100), plate")
             return ModelChoice(name="turns", turns=n, **kw)
         return ModelChoice(name=text, **kw)
 

@@ -41,20 +41,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write a CalculiX/Abaqus input deck of the model")
 
 
-def parse_model(text: str) -> tuple[str, int]:
-    """``sector`` / ``turn`` / ``turns:N`` / ``plate`` -> (name, turns)."""
-    if text in ("sector", "turn", "plate"):
-        return text, 1
-    if text.startswith("turns:"):
-        try:
-            n = int(text.split(":", 1)[1])
-        except ValueError:
-            n = 0
-        if 1 <= n <= 100:
-            return "turns", n
-    raise CaseError(f"--model = {text!r}: allowed sector, turn, turns:N (N in 1..100), plate")
-
-
 def traction_from_case(case):
     """The wear model's carrying-face traction r -> (pressure_pa, shear_pa) of the rated point."""
     from .. import adapters
@@ -125,7 +111,13 @@ def run(args: argparse.Namespace) -> int:
     from ..adapters import material as case_material
 
     case = case_from_args(args)
-    name, turns = parse_model(args.model) if args.model else (case["fem.model"], case["fem.turns"])
+    if args.model:
+        from ..models import ModelChoice
+
+        pinned = ModelChoice.parse(args.model)
+        name, turns = pinned.name, pinned.turns
+    else:
+        name, turns = case["fem.model"], case["fem.turns"]
     element = args.element or case["fem.element"]
     fem.element_spec(element)  # refuse TetP1 before any work
     loads, note = loads_from_case(case)
