@@ -272,8 +272,9 @@ def predict_life(case: Case, *, inspection: Inspection | None = None, choice: Mo
             break
         dt = _step_bound(case, limits, fastest, history, trips, dt_prev)
         # end steps on wear events (a layer or the plate worn through at a radius) while
-        # the thickness criterion is open; afterwards the edge recedes node by node and
-        # the margin bounds alone control the step (advance() is exact across events)
+        # the thickness criterion is open; afterwards the edge recedes node by node, an
+        # event per node, and the step bounds alone control the step (advance() is exact
+        # across events either way)
         te = wm.time_to_next_event(state) if "thickness" not in trips else math.inf
         if te > 0.0:
             dt = min(dt, te)
