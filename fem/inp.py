@@ -7,7 +7,12 @@ tetrahedra. Written: material (*ELASTIC, *DENSITY), the clamp at the shaft (*BOU
 periodic ends as *EQUATION (u_end - R u_start = 0), and every load as its consistent
 nodal forces (*CLOAD: the traction, centrifugal and gravity loads integrated with the
 element's own shape functions, which C3D20 / C3D10 share). An engineer can re-solve the
-deck in their own FE code and compare.
+deck in their own FE code and compare (tests/test_fem_calculix.py does, with CalculiX 2.20).
+
+Numbers on *CLOAD and *EQUATION lines are written with at most 20 characters: CalculiX
+reads each field with a Fortran ``f20.0`` and silently truncates a longer one (measured,
+ccx 2.20: ``1.234567890123456e-03``, 21 characters, was read as ``1.234567890123456e-0``,
+1000 times too large; a negative one failed with "*ERROR reading *CLOAD").
 """
 
 from __future__ import annotations
@@ -31,6 +36,15 @@ _C3D20_EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
                 (0, 4), (1, 5), (2, 6), (3, 7)]
 _C3D10_CORNERS = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
 _C3D10_EDGES = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]
+
+
+CCX_FIELD_CHARS = 20  # CalculiX reads a numeric field with f20.0
+
+
+def ccx_real(value: float) -> str:
+    """``value`` in at most 20 characters: 14 significant digits, 13 for a 3-digit exponent."""
+    text = f"{float(value):.13e}"
+    return text if len(text) <= CCX_FIELD_CHARS else f"{float(value):.12e}"
 
 
 def _reference_nodes(corners, edges):
@@ -72,8 +86,13 @@ def connectivity(basis, hexes: bool) -> np.ndarray:
 
 
 def write_inp(path: str | Path, flight_mesh, material: Material, loads: Loads,
-              element: str = "HexS2", ends: str = "open") -> dict:
-    """Write the deck; return counts and the total load (N) for checking."""
+              element: str = "HexS2", ends: str = "open", print_displacements: bool = False) -> dict:
+    """Write the deck; return counts and the total load (N) for checking.
+
+    ``print_displacements``: also request ``*NODE PRINT, NSET=NALL`` / ``U``, so CalculiX
+    prints every nodal displacement to its ``.dat`` file (node ``i + 1`` is scalar DOF ``i``
+    of the quadratic basis: the mesh vertices first, in mesh order).
+    """
     from .analysis import ENDS, load_vector
     spec = element_spec(element)
     if ends not in ENDS:
@@ -127,12 +146,15 @@ def write_inp(path: str | Path, flight_mesh, material: Material, loads: Loads,
                 terms = [(s_ + 1, i + 1, 1.0)] + [(m_ + 1, j + 1, -rot[i, j]) for j in range(3)
                                                   if abs(rot[i, j]) > 1e-15]
                 lines.append(str(len(terms)))
-                lines.append(", ".join(f"{n}, {d}, {c:.15e}" for n, d, c in terms))
+                lines.append(", ".join(f"{n}, {d}, {ccx_real(c)}" for n, d, c in terms))
     lines += ["*STEP", "*STATIC", "*CLOAD"]
     ff = f.reshape(-1, 3)
     nz = np.nonzero(np.abs(ff) > 0)
-    lines += [f"{n + 1}, {d + 1}, {ff[n, d]:.15e}" for n, d in zip(*nz)]
-    lines += ["*NODE FILE", "U", "*EL FILE", "S", "*NODE PRINT, NSET=SHAFT", "RF", "*END STEP", ""]
+    lines += [f"{n + 1}, {d + 1}, {ccx_real(ff[n, d])}" for n, d in zip(*nz)]
+    lines += ["*NODE FILE", "U", "*EL FILE", "S", "*NODE PRINT, NSET=SHAFT", "RF"]
+    if print_displacements:
+        lines += ["*NODE PRINT, NSET=NALL", "U"]
+    lines += ["*END STEP", ""]
     Path(path).write_text("\n".join(lines), encoding="ascii")
     return {"nodes": int(basis.N), "elements": int(conn.shape[0]), "element_type": quad.inp_type,
             "total_load_n": ff.sum(axis=0), "equations": 3 * len(eqs), "clamped_nodes": int(shaft.size)}

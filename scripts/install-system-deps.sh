@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# System libraries that gmsh's wheel (libgmsh) and VTK's off-screen renderer load.
-# They ship with the usual Debian image; a bare Debian needs them from apt.
+# System libraries that gmsh's wheel (libgmsh) and VTK's off-screen renderer load,
+# and CalculiX (calculix-ccx, the binary ccx), the independent solver that
+# tests/test_fem_calculix.py re-solves the exported .inp decks with.
+# The libraries ship with the usual Debian image, calculix-ccx does not (about 10 s from apt).
 # Installs only what is missing, so on a provisioned machine it costs nothing.
 set -euo pipefail
-pkgs=(libglu1-mesa libgl1 libegl1 libxcursor1 libxft2 libxinerama1 libxrender1 libfontconfig1 libgomp1)
+pkgs=(libglu1-mesa libgl1 libegl1 libxcursor1 libxft2 libxinerama1 libxrender1 libfontconfig1 libgomp1 calculix-ccx)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
