@@ -102,11 +102,7 @@ def life_map(df, kx: str, ky: str, path: Path, dropped: int = 0) -> Path:
     ax.set_xlabel(kx)
     ax.set_ylabel(ky)
     ax.set_title("flight life")
-    fig.tight_layout()
-    _note(fig, dropped)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _finish(plt, fig, path, dropped)
 
 
 def _others(df, kx, ky) -> bool:
@@ -125,11 +121,7 @@ def life_vs_key(df, key: str, path: Path, dropped: int = 0) -> Path:
     ax.set_ylabel("life [h]")
     ax.legend(title="governing", fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    _note(fig, dropped)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _finish(plt, fig, path, dropped)
 
 
 def pareto(df, path: Path, dropped: int = 0) -> Path:
@@ -146,6 +138,11 @@ def pareto(df, path: Path, dropped: int = 0) -> Path:
     ax.set_ylabel("life [h]")
     ax.legend()
     ax.grid(alpha=0.3)
+    return _finish(plt, fig, path, dropped)
+
+
+def _finish(plt, fig, path: Path, dropped: int) -> Path:
+    """Lay out, add the footnote on designs not drawn, write, close."""
     fig.tight_layout()
     _note(fig, dropped)
     fig.savefig(path)
