@@ -89,6 +89,7 @@ class Snapshot:
     hours: float
     thickness_m: np.ndarray           # axial, on LifePrediction.radius_m
     depth_m: np.ndarray               # worn depth normal to the carrying face
+    hardfacing_left_m: np.ndarray     # remaining axial hardfacing (zeros without a layer)
     min_thickness_m: float
     effective_outer_radius_m: float
     tip_deflection_m: float
@@ -125,6 +126,7 @@ class LifePrediction:
     limits: dict
     seconds: dict = field(default_factory=dict)
     evaluations: int = 0
+    hardfacing_thickness_m: float = 0.0  # axial overlay of the new flight (0: none)
 
     def failure_index(self) -> int:
         """Index in ``history`` of the governing trip (the last entry if nothing tripped)."""
@@ -243,6 +245,7 @@ def predict_life(case: Case, *, inspection: Inspection | None = None, choice: Mo
         tmin = float(t_ax.min())
         m = margins(limits, tmin, r_eff, ra, s.tip_deflection_m, s.weld_stress_pa, s.peak_away_from_weld_pa)
         return Snapshot(hours=st.time_s / SECONDS_PER_HOUR, thickness_m=t_ax, depth_m=st.depth_m.copy(),
+                        hardfacing_left_m=st.hardfacing_left_m,
                         min_thickness_m=tmin, effective_outer_radius_m=r_eff,
                         tip_deflection_m=s.tip_deflection_m, weld_stress_pa=s.weld_stress_pa,
                         max_von_mises_pa=s.max_von_mises_pa, peak_away_from_weld_pa=s.peak_away_from_weld_pa,
@@ -323,7 +326,7 @@ def predict_life(case: Case, *, inspection: Inspection | None = None, choice: Mo
                                   "allowable_stress_pa": limits.allowable_stress_pa,
                                   "max_edge_recession_m": limits.max_edge_recession_m,
                                   "max_tip_deflection_m": limits.max_tip_deflection_m},
-                          seconds=sec, evaluations=n_eval[0])
+                          seconds=sec, evaluations=n_eval[0], hardfacing_thickness_m=state.hardfacing_m)
 
 
 #: Largest change of any margin that has not tripped yet, per step.

@@ -107,11 +107,12 @@ def plot_margins(pred: "LifePrediction", path: Path) -> None:
 MAX_COPIES = 360
 
 
-def _view_mesh(fm, res, profile_t0_m: float):
+def _view_mesh(fm, res, profile_t0_m: float, radius_m=None, hardfacing_left_m=None):
     """The solved mesh as a meshio.Mesh, a sector repeated around one full turn.
 
     Point data: axial ``thickness_m``, ``wear_depth_m`` (axial loss from nominal),
-    ``displacement_m`` (rotated with its copy) and ``von_mises_pa``.
+    ``displacement_m`` (rotated with its copy), ``von_mises_pa`` and, with a
+    hardfacing, ``hardfacing_left_m`` (remaining axial overlay at the node's radius).
     """
     import math
 
@@ -121,9 +122,11 @@ def _view_mesh(fm, res, profile_t0_m: float):
 
     r = np.hypot(fm.mesh.p[0], fm.mesh.p[1])
     t = fm.profile(r)
-    base = meshpkg.to_meshio(fm, {"thickness_m": t, "wear_depth_m": profile_t0_m - t,
-                                  "displacement_m": res.displacement_m,
-                                  "von_mises_pa": res.nodal_von_mises_pa})
+    data = {"thickness_m": t, "wear_depth_m": profile_t0_m - t, "displacement_m": res.displacement_m,
+            "von_mises_pa": res.nodal_von_mises_pa}
+    if hardfacing_left_m is not None:
+        data["hardfacing_left_m"] = np.interp(r, radius_m, hardfacing_left_m)
+    base = meshpkg.to_meshio(fm, data)
     extent = float(fm.extent_rad)
     copies = 1
     if extent < 2 * math.pi - 1e-9:
@@ -164,7 +167,8 @@ def write_pvd(pred: "LifePrediction", folder: Path) -> list[Path]:
         if s.fields is None:
             continue
         fm, res = s.fields
-        meshio.write(steps / name, _view_mesh(fm, res, pred.nominal_thickness_m))
+        hf = s.hardfacing_left_m if pred.hardfacing_thickness_m > 0 else None
+        meshio.write(steps / name, _view_mesh(fm, res, pred.nominal_thickness_m, pred.radius_m, hf))
         entries.append(f'    <DataSet timestep="{s.hours:.6g}" group="" part="0" file="steps/{name}"/>')
     (folder / "flight.pvd").write_text(
         '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'

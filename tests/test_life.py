@@ -173,3 +173,23 @@ def _plate():
     from cases.models import ModelChoice
 
     return ModelChoice(name="plate")
+
+
+def test_hardfaced_export_shows_the_overlay_wearing_off(tmp_path):
+    """The .vtu of each step carries the remaining overlay: 3 mm everywhere when new; at the
+    governing trip (the edge at half thickness, so past the 3 mm overlay) none at the edge,
+    the full overlay at the shaft (below the critical radius nothing slides)."""
+    import meshio
+
+    from cases.life_report import write_pvd
+
+    hf = load_case(CASES / "lx200_hardfaced.toml")
+    pred = predict_life(hf, keep_fields=True)
+    paths = write_pvd(pred, tmp_path)
+    first = meshio.read(paths[0])
+    np.testing.assert_allclose(first.point_data["hardfacing_left_m"], hf["hardfacing.thickness_m"])
+    trip = meshio.read(paths[pred.failure_index()])
+    r = np.hypot(trip.points[:, 0], trip.points[:, 1])
+    h = trip.point_data["hardfacing_left_m"]
+    assert h[r > 0.0999].max() == 0.0
+    np.testing.assert_allclose(h[r < 0.0201], hf["hardfacing.thickness_m"])
