@@ -147,11 +147,11 @@ def load_cases(case: Case) -> tuple[LoadCase, ...]:
                                     case["flight.pitch_m"])
         omega = op.omega_rad_per_s if case["loads.centrifugal"] else 0.0
         loads = fem.Loads(traction=trac, angular_speed_rad_per_s=omega, gravity_m_per_s2=g, load_factor=f)
-        out.append(LoadCase(f"{point[0]:g} rpm, fill {point[1]:g}", loads, f * _mean_pressure(trac, ri, ra)))
+        out.append(LoadCase(f"{point[0]:g} rpm, fill {point[1]:g}", loads, f * mean_pressure(trac, ri, ra)))
     return tuple(out)
 
 
-def _mean_pressure(traction, ri: float, ra: float) -> float:
+def mean_pressure(traction, ri: float, ra: float) -> float:
     """Area-weighted mean normal pressure on the annulus (the plate model's load)."""
     x, w = np.polynomial.legendre.leggauss(64)
     r = 0.5 * (ra - ri) * (x + 1.0) + ri

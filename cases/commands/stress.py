@@ -20,7 +20,6 @@ import math
 import sys
 import time
 
-import numpy as np
 
 from ..errors import CaseError
 from .common import add_case_arguments, case_from_args, print_json
@@ -76,10 +75,9 @@ def _mean_pressure(loads, ri: float, ra: float) -> float:
     """Area-weighted mean normal pressure on the face (for the plate model)."""
     if loads.uniform_pressure_pa is not None:
         return loads.load_factor * loads.uniform_pressure_pa
-    x, w = np.polynomial.legendre.leggauss(64)
-    r = 0.5 * (ra - ri) * (x + 1) + ri
-    p, _ = loads.traction(r)
-    return float(loads.load_factor * np.dot(w, np.asarray(p) * r) / np.dot(w, r))
+    from ..models import mean_pressure
+
+    return loads.load_factor * mean_pressure(loads.traction, ri, ra)
 
 
 def _run_plate(case, loads, note) -> dict:
