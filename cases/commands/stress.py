@@ -20,7 +20,6 @@ import math
 import sys
 import time
 
-
 from ..errors import CaseError
 from .common import add_case_arguments, case_from_args, print_json
 
