@@ -23,9 +23,14 @@ COMMANDS: dict[str, str] = {
 }
 
 
-def _available() -> dict[str, object]:
+def _available(only: str | None = None) -> dict[str, object]:
+    """The command modules: just ``only``'s when it names one (a run imports nothing of the
+    others: measured, the sweep command's imports, sqlite3 and multiprocessing among them,
+    were 0.03 s of every ``flightlife life``), else all of them (for --help)."""
+    names = [only] if only in COMMANDS else list(COMMANDS)
     mods = {}
-    for name, modname in COMMANDS.items():
+    for name in names:
+        modname = COMMANDS[name]
         try:
             mods[name] = importlib.import_module(f"cases.commands.{modname}")
         except ModuleNotFoundError as exc:
@@ -44,13 +49,34 @@ def package_version() -> str:
         return "unknown"
 
 
-def build_parser() -> argparse.ArgumentParser:
+class _Version(argparse.Action):
+    """``--version``, looked up only when asked (importlib.metadata costs 0.01 s a start)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"flightlife {package_version()}")
+        parser.exit()
+
+
+def _command_in(argv: list[str]) -> str | None:
+    """The subcommand named by ``argv`` (its first word that is not an option), if any."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+    return None
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; with ``argv`` naming a command, only that command's module is imported."""
     parser = argparse.ArgumentParser(
         prog="flightlife",
         description="Predict when the screw flight of a vertical screw conveyor must be replaced.")
-    parser.add_argument("--version", action="version", version=f"flightlife {package_version()}")
+    parser.add_argument("--version", action=_Version, help="show the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, mod in _available().items():
+    only = _command_in(sys.argv[1:] if argv is None else argv)
+    for name, mod in _available(only).items():
         p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
@@ -58,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args._run(args) or 0)

@@ -14,14 +14,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementHex1, ElementTetP1, MeshHex
+from skfem import ElementHex1, ElementTetP1, MeshHex
 
 from . import assembly, blocks
 from .cache import LruCache, array_key
 from .constraints import match_periodic, rotation_z, transformation
 from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
-from .cells import cell_values
+from .cells import Numbering, cell_values
 from .facets import facet_values
 from .loads import Loads, body_load, edge_load, facet_load
 from .material import Material
@@ -150,9 +150,8 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     if ends == "translation" and abs(_turns(extent) - round(_turns(extent))) > 1e-9:
         raise FemError(f"fem.ends = 'translation': needs whole turns, extent = "
                        f"{math.degrees(extent):g} deg; allowed a multiple of 360 deg (or ends = 'helical')")
-    if basis is None:  # numbering and DOF locations only: one quadrature point spares skfem's 27
-        centre = mesh.init_refdom().p.mean(axis=1, keepdims=True)
-        basis = Basis(mesh, spec.make(), quadrature=(centre, np.ones(1)))
+    if basis is None:  # numbering and DOF locations only: no CellBasis (fem.cells.Numbering)
+        basis = Numbering(mesh, spec.make())
     n = basis.N
     edofs = assembly.vector_dofs(basis.element_dofs)
     pat = blocks.element_pattern(basis.element_dofs.T, n)

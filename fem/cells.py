@@ -170,3 +170,32 @@ def cell_values(mesh, elem, element_dofs: np.ndarray, n_dofs: int, intorder: int
     _, det, inv = jacobians(mesh.p, mesh.t, ref.geo_dn)
     grads = np.einsum("ijeq,aiq->ajeq", inv, ref.dphi)  # grad phi_a = J^-T dphi_a
     return CellValues(ref=ref, p=mesh.p, t=mesh.t, grads=grads, dx=np.abs(det) * ref.W[None, :])
+
+
+class Numbering:
+    """skfem's DOF numbering of ``elem`` on ``mesh`` with the DOF locations, without a CellBasis.
+
+    The part of a basis that ``fem.analysis.topology`` needs (``N``, ``element_dofs``,
+    ``doflocs``, ``get_dofs(facets)``): skfem's own ``Dofs`` object, and the DOF locations by
+    the mesh's geometric map at the element's reference DOF points (as
+    :meth:`CellValues.doflocs`). Measured: a stock CellBasis for this, even at one quadrature
+    point, was 7 ms of every cold topology (its mapping evaluations); this is a fraction of
+    it (docs/benchmarks.md, "cold start"). Equal to the CellBasis' numbering, locations to
+    round-off (tests/test_fem_cells.py).
+    """
+
+    def __init__(self, mesh, elem):
+        from skfem.assembly import Dofs
+
+        self.dofs = Dofs(mesh, elem)
+        self.N = self.dofs.N
+        self.element_dofs = self.dofs.element_dofs
+        vel = mesh.elem()
+        at = np.stack([vel.lbasis(elem.doflocs.T, k)[0] for k in range(mesh.t.shape[0])])  # (nv, nloc)
+        loc = np.einsum("ike,kd->ide", mesh.p[:, mesh.t], at)  # (dim, nloc, nel)
+        self.doflocs = np.zeros((mesh.p.shape[0], self.N))
+        self.doflocs[:, self.element_dofs] = loc
+
+    def get_dofs(self, facets):
+        """The DOFs on ``facets`` (facet indices), as skfem's ``Basis.get_dofs``."""
+        return self.dofs.get_facet_dofs(np.asarray(facets), doflocs=self.doflocs)

@@ -6,9 +6,9 @@ facet areas) took about half of the whole solve. Almost all of it is
 ``MappingIsoparametric.invF``: Newton iterations that locate every facet quadrature point
 in its parent element, twice per construction. Those reference coordinates depend on the
 topology only: the parent element's map restricted to one of its faces is that face's own
-(bilinear or affine) map, whatever the node positions. So they are found once per
-topology and facet set with a stock ``FacetBasis``, and each new geometry (a morphed mesh
-of the life loop) needs only the parent's forward map and Jacobian at the known reference
+(bilinear or affine) map, whatever the node positions. So they follow exactly from
+which parent vertex each facet node is, once per topology and facet set (a cold mesh pays
+no Newton iteration either), and each new geometry (a morphed mesh of the life loop) needs only the parent's forward map and Jacobian at the known reference
 points (``fem.cells.gathered_jacobians``, one vectorised pass), the normals from J^-T, and
 the surface measure by Nanson's formula: no Newton iterations, no per-node Python loops.
 
@@ -23,8 +23,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from skfem import FacetBasis
-
 from .cache import LruCache, array_key
 from .cells import gathered_jacobians
 from .errors import FemError
@@ -81,33 +79,52 @@ class FacetValues:
 
 
 def facet_reference(mesh, elem, facets, intorder: int) -> FacetReference:
-    """The cached :class:`FacetReference` (one stock FacetBasis on first use)."""
+    """The cached :class:`FacetReference` of ``facets`` (built on first use)."""
     f = np.asarray(facets)
     key = (array_key(mesh.t), array_key(f), type(elem).__name__, intorder)
     return FACET_REFERENCES.get(key, lambda: _build_facet_reference(mesh, elem, f, intorder))
 
 
 def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetReference:
-    try:
-        fb = FacetBasis(mesh, elem, facets=f, intorder=intorder)  # its Newton iteration checks the map inverts
-    except Exception as exc:  # skfem raises a bare Exception when its Newton iteration fails
-        if "Newton" not in str(exc):
-            raise
-        raise FemError("mesh elements = degenerate: allowed elements that skfem can invert (its Newton "
-                       "iteration for the facet points failed); the flight is worn to a film or an element "
-                       "is a sliver: raise mesh.thickness_floor_m or coarsen the layers") from None
+    # What a stock FacetBasis(mesh, elem, facets=f, intorder=intorder) holds, without its two
+    # Newton passes (MappingIsoparametric.invF) that locate the facet points in the parents:
+    # measured, they were 0.045 s of the default life's 0.135 s cold compute (two topologies,
+    # two facet sets each; docs/benchmarks.md, "cold start"). The points come exactly from the
+    # vertex correspondence instead (_exact_reference_points); tests/test_fem_cells.py checks
+    # every field against the stock FacetBasis.
+    find = np.asarray(f, dtype=np.int64)
+    if find.ndim != 1 or (find.size and (find.min() < 0 or find.max() >= mesh.facets.shape[1])):
+        raise FemError(f"facets = array of shape {find.shape}: allowed facet indices 0..{mesh.facets.shape[1] - 1}")
+    tind = mesh.f2t[0, find]  # skfem's side 0 parent
+    x_ref, w = _quadrature(mesh.brefdom, intorder)
     nref_all = mesh.elem.refdom.normals  # (n_faces_of_element, dim)
-    local = np.argmax(mesh.t2f[:, fb.tind] == fb.find[None, :], axis=0)
+    local = np.argmax(mesh.t2f[:, tind] == find[None, :], axis=0)
     n_ref = nref_all[local].T.copy()
     # Y from the vertex correspondence is exact and independent of the geometry it was first
     # computed on, so every process gets the same bits (tests/test_fem_cells.py)
-    y, area = _exact_reference_points(mesh, fb.find, fb.tind, fb.X)
+    y, area = _exact_reference_points(mesh, find, tind, x_ref)
     vel = mesh.elem()
     gn, gdn = zip(*(vel.lbasis(y, k) for k in range(mesh.t.shape[0])))
-    return FacetReference(find=fb.find, tind=fb.tind, X=fb.X, W=fb.W, Y=y, n_ref=n_ref,
-                          phi=np.stack([np.broadcast_to(elem.lbasis(y, a)[0], y.shape[1:]) for a in range(fb.Nbfun)]),
-                          element_dofs=fb.element_dofs, nodes=mesh.t[:, fb.tind], geo_n=np.stack(gn),
+    phi = np.stack([np.broadcast_to(elem.lbasis(y, a)[0], y.shape[1:]) for a in range(elem.doflocs.shape[0])])
+    return FacetReference(find=find, tind=tind, X=x_ref, W=w, Y=y, n_ref=n_ref, phi=phi,
+                          element_dofs=_element_dofs(mesh, elem)[:, tind], nodes=mesh.t[:, tind], geo_n=np.stack(gn),
                           geo_dn=np.stack(gdn), area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None])
+
+
+def _quadrature(refdom, intorder: int) -> tuple[np.ndarray, np.ndarray]:
+    from skfem.quadrature import get_quadrature
+
+    return get_quadrature(refdom, intorder)
+
+
+#: skfem's DOF numbering (``Dofs(mesh, elem).element_dofs``) by connectivity and element.
+ELEMENT_DOFS: LruCache[np.ndarray] = LruCache(8)
+
+
+def _element_dofs(mesh, elem) -> np.ndarray:
+    from skfem.assembly import Dofs
+
+    return ELEMENT_DOFS.get((array_key(mesh.t), type(elem).__name__), lambda: Dofs(mesh, elem).element_dofs)
 
 
 def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.ndarray):

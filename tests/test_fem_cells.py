@@ -81,6 +81,29 @@ def test_facet_values_by_nanson_equal_a_fresh_facetbasis_on_a_morphed_mesh(name)
 
 
 @pytest.mark.parametrize("name", list(ELEMENTS))
+def test_a_cold_facet_reference_equals_a_stock_facetbasis_without_its_newton(name):
+    """Built straight on a morphed mesh (cache empty), with no FacetBasis: the parents, the
+    DOF numbering, the rule and the basis values at the facet points are skfem's own."""
+    from skfem import FacetBasis
+
+    from fem import facets
+
+    spec = ELEMENTS[name]
+    _, worn = _morphed(spec.mesh_kind)
+    for name_f in ("carrying", "shaft", "outer"):
+        facets.FACET_REFERENCES.clear()
+        got = facets.facet_values(worn, spec.make(), worn.boundaries[name_f], spec.intorder)
+        fb = FacetBasis(worn, spec.make(), facets=worn.boundaries[name_f], intorder=spec.intorder)
+        np.testing.assert_array_equal(got.tind, fb.tind)
+        np.testing.assert_array_equal(got.element_dofs, fb.element_dofs)
+        np.testing.assert_array_equal(got.ref.W, fb.W)
+        assert got.Nbfun == fb.Nbfun
+        for a in range(fb.Nbfun):
+            np.testing.assert_allclose(got.basis[a][0], np.asarray(fb.basis[a][0]), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got.dx, fb.dx, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
 def test_the_cached_reference_does_not_depend_on_the_geometry_that_filled_it(name):
     """Bit for bit: the same geometry gives the same facet and cell values whichever geometry
     filled the caches (a sweep's serial and parallel runs must give identical rows)."""
@@ -101,3 +124,20 @@ def test_the_cached_reference_does_not_depend_on_the_geometry_that_filled_it(nam
         out.append((fv.dx, fv.normals, fv.ref.phi, cv.dx, cv.grads))
     for a, c in zip(*out):
         np.testing.assert_array_equal(a, c)
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
+def test_numbering_without_a_basis_equals_a_stock_basis(name):
+    """fem.cells.Numbering (the topology's DOF numbering, no CellBasis): the same element
+    DOFs and boundary DOFs as a stock Basis, DOF locations to round-off."""
+    from fem.cells import Numbering
+
+    spec = ELEMENTS[name]
+    _, worn = _morphed(spec.mesh_kind)
+    b = Basis(worn, spec.make(), intorder=spec.intorder)
+    got = Numbering(worn, spec.make())
+    assert got.N == b.N
+    np.testing.assert_array_equal(got.element_dofs, b.element_dofs)
+    np.testing.assert_allclose(got.doflocs, b.doflocs, rtol=0, atol=1e-15)
+    for f in ("shaft", "outer", "carrying"):
+        np.testing.assert_array_equal(got.get_dofs(worn.boundaries[f]).all(), b.get_dofs(worn.boundaries[f]).all())
