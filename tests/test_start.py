@@ -1,6 +1,8 @@
 """A cheap start (issue 13): a default life prediction imports neither scipy.stats, scipy.optimize
-nor scipy.spatial (0.15-0.5 s each on this machine, measured with ``python -X importtime``), and
-the math the case validation uses instead agrees with scipy.stats."""
+nor scipy.spatial (0.15-0.5 s each on this machine, measured with ``python -X importtime``), nor
+scipy.special (0.045 s, wear.fluctuation's own scaled Bessel functions instead), nor the other
+commands' modules (the sweep's sqlite3 and multiprocessing), and the math the case validation
+uses instead agrees with scipy.stats."""
 
 from __future__ import annotations
 
@@ -22,7 +24,8 @@ def test_a_default_life_imports_no_heavy_scipy_module():
             "from cases.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert main(['life', 'cases/lx200.toml', '--no-output', '-q']) == 0\n"
-            "print(sorted(m for m in ('scipy.stats', 'scipy.optimize', 'scipy.spatial') if m in sys.modules))\n")
+            "print(sorted(m for m in ('scipy.stats', 'scipy.optimize', 'scipy.spatial', 'scipy.special',\n"
+            "                     'cases.sweep', 'cases.commands.sweep', 'sqlite3') if m in sys.modules))\n")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
 

@@ -138,3 +138,19 @@ def test_throughput_is_the_plug_lift_of_the_ring():
     om = ring_bulk_omega(F, B, op, GRANULAR)[1]
     q = 1500 * 0.8 * math.pi * (0.1**2 - 0.02**2) * (op.omega_rad_per_s - om) * 0.15 / (2 * math.pi)
     assert throughput_kg_per_s(case) == pytest.approx(q, rel=1e-9)
+
+
+def test_scaled_bessel_functions_equal_scipy_and_their_limits():
+    """wear.fluctuation.ive (written to spare the start-up scipy.special's import, issue 13):
+    equal to scipy.special.ive over y = 1e-200 .. 1e6, both sides of the series/expansion
+    switch at y = 25, and exact at the closed-form limits I0e(0) = 1, I1e(0) = 0,
+    I1e(y) = y/2 (1 - y + ...) for tiny y."""
+    import scipy.special
+
+    from wear.fluctuation import _Y_SERIES, ive
+
+    y = np.concatenate((np.logspace(-200, 6, 4001), _Y_SERIES + np.linspace(-1e-9, 1e-9, 11)))
+    for n in (0, 1):
+        np.testing.assert_allclose(ive(n, y), scipy.special.ive(n, y), rtol=5e-14, atol=0)
+    assert ive(0, np.zeros(1))[0] == 1.0 and ive(1, np.zeros(1))[0] == 0.0
+    assert ive(1, np.array([1e-100]))[0] == pytest.approx(0.5e-100, rel=1e-15)

@@ -45,12 +45,52 @@ from Table 7. docs/wear-model.md records the other closures tried.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import ive
 
 from .params import Bulk, FlightGeometry
 
 #: Beyond this y = u^2 / (4 sigma^2) the two-term asymptotic forms are used (relative error < 1e-9).
 _Y_ASYMPTOTIC = 1e6
+#: Below this y the scaled Bessel functions are summed from their power series, above it
+#: from their large-argument expansion (both to round-off there; tests/test_wear_fluctuation.py).
+_Y_SERIES = 25.0
+#: Terms of each: the series' terms beyond 45 are below 1e-26 of the sum for y <= 25; the
+#: expansion's 25th term is below 1e-17 of the first for y >= 25 (it diverges only past k ~ 2y).
+_SERIES_TERMS, _EXPANSION_TERMS = 45, 25
+
+
+def ive(n: int, y) -> np.ndarray:
+    """exp(-y) I_n(y) for n = 0 or 1 and y >= 0: the exponentially scaled modified Bessel function.
+
+    Written here instead of importing ``scipy.special.ive``: measured, importing
+    scipy.special was 0.045 s of the 0.8 s default ``flightlife life`` (6 %), the largest
+    import outside the floor ``numpy, scipy.sparse, skfem`` (issue 13's start-up target;
+    docs/benchmarks.md, "cold start"). Equal to scipy's to 2e-15 relative (tested).
+
+    - y <= 25: I_n(y) = sum_k (y/2)^(2k+n) / (k! (k+n)!) (Abramowitz and Stegun 9.6.10),
+      all terms positive, so no cancellation; times exp(-y).
+    - y > 25: exp(-y) I_n(y) ~ (2 pi y)^(-1/2) sum_k a_k, a_0 = 1,
+      a_k = -a_(k-1) (4 n^2 - (2k - 1)^2) / (8 k y) (A and S 9.7.1).
+    """
+    y = np.asarray(y, dtype=float)
+    out = np.empty_like(y)
+    low = y <= _Y_SERIES
+    x = y[low]
+    term = (0.5 * x) ** n  # / n! with n <= 1
+    total = term.copy()
+    q = 0.25 * x * x
+    for k in range(1, _SERIES_TERMS + 1):
+        term = term * q / (k * (k + n))
+        total += term
+    out[low] = total * np.exp(-x)
+    x = y[~low]
+    term = np.ones_like(x)
+    total = term.copy()
+    mu = 4.0 * n * n
+    for k in range(1, _EXPANSION_TERMS + 1):
+        term = -term * (mu - (2 * k - 1) ** 2) / (8.0 * k * x)
+        total += term
+    out[~low] = total / np.sqrt(2.0 * np.pi * x)
+    return out
 
 
 def fluctuation_speed(flight: FlightGeometry, bulk: Bulk, omega_rad_per_s: float) -> float:

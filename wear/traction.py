@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -191,7 +192,24 @@ def janssen_ratio(bulk: Bulk) -> float:
 
 def ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
                     g: float = G) -> tuple[float, float, bool]:
-    """(surface omega, bulk omega, lifting?) of the ring model at one operating point."""
+    """(surface omega, bulk omega, lifting?) of the ring model at one operating point.
+
+    A pure function of frozen values, so it is remembered (the last 64 operating points):
+    measured, a default life solved the same root six times, 0.02 s of its 0.13 s
+    (docs/benchmarks.md, "cold start")."""
+    try:
+        return _ring_bulk_omega_cached(flight, bulk, op, kin, g)
+    except TypeError:  # an unhashable argument (not one of wear.params' frozen dataclasses)
+        return _ring_bulk_omega(flight, bulk, op, kin, g)
+
+
+@lru_cache(maxsize=64)
+def _ring_bulk_omega_cached(flight, bulk, op, kin, g):
+    return _ring_bulk_omega(flight, bulk, op, kin, g)
+
+
+def _ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
+                     g: float = G) -> tuple[float, float, bool]:
     w = op.omega_rad_per_s
     if w == 0.0:
         return 0.0, 0.0, False
