@@ -149,8 +149,10 @@ def test_scaled_bessel_functions_equal_scipy_and_their_limits():
 
     from wear.fluctuation import _Y_SERIES, ive
 
-    y = np.concatenate((np.logspace(-200, 6, 4001), _Y_SERIES + np.linspace(-1e-9, 1e-9, 11)))
-    for n in (0, 1):
-        np.testing.assert_allclose(ive(n, y), scipy.special.ive(n, y), rtol=5e-14, atol=0)
+    short = np.concatenate((np.logspace(-200, 6, 2001), _Y_SERIES + np.linspace(-1e-9, 1e-9, 11)))
+    long = np.concatenate((np.logspace(-200, np.log10(_Y_SERIES), 5001), np.linspace(_Y_SERIES, 1e6, 5001)))
+    for y in (short, long):  # both ways of summing (short and long arrays), both sides of y = 25
+        for n in (0, 1):
+            np.testing.assert_allclose(ive(n, y), scipy.special.ive(n, y), rtol=5e-14, atol=0)
     assert ive(0, np.zeros(1))[0] == 1.0 and ive(1, np.zeros(1))[0] == 0.0
     assert ive(1, np.array([1e-100]))[0] == pytest.approx(0.5e-100, rel=1e-15)

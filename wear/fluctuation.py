@@ -64,7 +64,10 @@ def ive(n: int, y) -> np.ndarray:
     Written here instead of importing ``scipy.special.ive``: measured, importing
     scipy.special was 0.045 s of the 0.8 s default ``flightlife life`` (6 %), the largest
     import outside the floor ``numpy, scipy.sparse, skfem`` (issue 13's start-up target;
-    docs/benchmarks.md, "cold start"). Equal to scipy's to 2e-15 relative (tested).
+    docs/benchmarks.md, "cold start"). Equal to scipy's to 5e-14 relative from y = 1e-200 to
+    1e6 (tested; about 1e-15 except at tiny y, where y/2 here is the exact limit). Its cost
+    per call is about scipy's: 0.05 ms against 0.04 ms at the wear model's 81 radii, 0.012 s
+    against 0.06 s at 100k points (one run, side by side).
 
     - y <= 25: I_n(y) = sum_k (y/2)^(2k+n) / (k! (k+n)!) (Abramowitz and Stegun 9.6.10),
       all terms positive, so no cancellation; times exp(-y).
@@ -72,25 +75,32 @@ def ive(n: int, y) -> np.ndarray:
       a_k = -a_(k-1) (4 n^2 - (2k - 1)^2) / (8 k y) (A and S 9.7.1).
     """
     y = np.asarray(y, dtype=float)
-    out = np.empty_like(y)
+    out = np.empty(y.shape)
     low = y <= _Y_SERIES
     x = y[low]
-    term = (0.5 * x) ** n  # / n! with n <= 1
-    total = term.copy()
-    q = 0.25 * x * x
-    for k in range(1, _SERIES_TERMS + 1):
-        term = term * q / (k * (k + n))
-        total += term
-    out[low] = total * np.exp(-x)
+    out[low] = (1.0 + _sum_of_products(0.25 * x * x, lambda k: 1.0 / (k * (k + n)), _SERIES_TERMS)) \
+        * (0.5 * x) ** n * np.exp(-x)
     x = y[~low]
-    term = np.ones_like(x)
-    total = term.copy()
-    mu = 4.0 * n * n
-    for k in range(1, _EXPANSION_TERMS + 1):
-        term = -term * (mu - (2 * k - 1) ** 2) / (8.0 * k * x)
-        total += term
-    out[~low] = total / np.sqrt(2.0 * np.pi * x)
+    out[~low] = (1.0 + _sum_of_products(1.0 / x, lambda k: -(4.0 * n * n - (2.0 * k - 1.0) ** 2) / (8.0 * k),
+                                        _EXPANSION_TERMS)) / np.sqrt(2.0 * np.pi * x)
     return out
+
+
+def _sum_of_products(z: np.ndarray, c, terms: int) -> np.ndarray:
+    """sum_(k=1..terms) prod_(j=1..k) c(j) z: the series' terms from their ratios c(j) z.
+
+    Short arrays (the wear model's 81 radii) take the terms in one (terms, n) product along
+    k, a few array operations whatever the number of terms; long ones (FEM loads at every
+    quadrature point) a running term, which keeps the memory to a few arrays."""
+    if z.size <= 4096:
+        k = np.arange(1, terms + 1, dtype=float)[:, None]
+        return np.cumprod(c(k) * z, axis=0).sum(axis=0)
+    term = np.ones_like(z)
+    total = np.zeros_like(z)
+    for k in range(1, terms + 1):
+        term = term * (c(float(k)) * z)
+        total += term
+    return total
 
 
 def fluctuation_speed(flight: FlightGeometry, bulk: Bulk, omega_rad_per_s: float) -> float:
