@@ -28,22 +28,65 @@ def scalar_gradients(basis, elements: np.ndarray | None = None) -> np.ndarray:
     return np.ascontiguousarray(g.transpose(2, 3, 0, 1))
 
 
-def element_stiffness(grads: np.ndarray, dx: np.ndarray, lam, mu) -> np.ndarray:
-    """Element stiffness matrices, shape (nel, 3 nb, 3 nb), of isotropic elasticity.
+#: Elements per pass of :func:`element_blocks`: its temporaries (about 60 kB per HexS2 element)
+#: stay in one core's cache (2 MB L2 on the benchmark machine). Measured on the 39.8k-DOF turn
+#: (2,400 HexS2 elements, docs/benchmarks.md 2026-12-16): 16-256 elements per pass all took
+#: 0.11-0.13 s for the whole stiffness, where one pass over 4,096 elements of the former kernel
+#: (60 x 60 element matrices, then two index permutations of them) took 0.33-0.45 s.
+CACHE_CHUNK = 64
 
-    K_e[a i, b j] = sum_q w_q (lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_ak G_bk):
-    one batched product T = G^T W G, then two index permutations of it.
-    ``lam`` and ``mu`` are scalars or per-element arrays (nel,).
+
+def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray | None = None) -> np.ndarray:
+    """Element stiffness matrices of isotropic elasticity as 3 x 3 node blocks:
+    ``out[e, a, b, i, j] = K_e[3 a + i, 3 b + j]``, shape (nel, nb, nb, 3, 3), the layout of a
+    BSR matrix's blocks (``fem.blocks`` scatters them as they are).
+
+    ``grads``: physical gradients of the scalar basis functions in skfem's layout (nb, 3, nel, nq)
+    (``basis.basis[a][0].grad`` stacked, ``fem.cells.CellValues.grads``); ``dx`` (nel, nq);
+    ``lam``, ``mu`` scalars or per-element arrays (nel,).
+
+    K_e[a i, b j] = sum_q w_q (lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_ak G_bk). With
+    T_ij[a, b] = sum_q w_q G_ai G_bj (6 batched products; T_ji = T_ij^T):
+    K_ii = (lam + mu) T_ii + mu (T_00 + T_11 + T_22), K_ij = lam T_ij + mu T_ij^T, K_ji = K_ij^T,
+    each written into its place in ``out``, :data:`CACHE_CHUNK` elements at a time (no
+    permutation copy of a whole (nel, 3 nb, 3 nb) array).
     """
-    nel, nq, nb, _ = grads.shape
-    gf = grads.reshape(nel, nq, 3 * nb)
-    t = np.matmul((gf * dx[:, :, None]).transpose(0, 2, 1), gf).reshape(nel, nb, 3, nb, 3)
-    lam = np.asarray(lam, dtype=float).reshape(-1, 1, 1, 1, 1)
-    mu = np.asarray(mu, dtype=float).reshape(-1, 1, 1, 1, 1)
-    tr = np.einsum("eakbk->eab", t)
-    ke = lam * t + mu * t.transpose(0, 1, 4, 3, 2)
-    ke += (mu[..., 0] * tr[:, :, :, None])[:, :, None, :, :] * np.eye(3)[None, None, :, None, :]
-    return ke.reshape(nel, 3 * nb, 3 * nb)
+    nb, dim, nel, _ = grads.shape
+    lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
+    mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
+    if out is None:
+        out = np.empty((nel, nb, nb, dim, dim))
+    for lo in range(0, nel, CACHE_CHUNK):  # blocks of elements, vectorised within each
+        hi = min(nel, lo + CACHE_CHUNK)
+        g = np.ascontiguousarray(grads[:, :, lo:hi].transpose(1, 2, 0, 3))  # (3, c, nb, nq)
+        gw = g * dx[lo:hi, None, :]
+        t = {(i, j): np.matmul(gw[i], g[j].transpose(0, 2, 1)) for i in range(dim) for j in range(i, dim)}
+        la, m = lam_e[lo:hi, None, None], mu_e[lo:hi, None, None]
+        ms = m * sum(t[i, i] for i in range(dim))
+        o = out[lo:hi]
+        for i in range(dim):
+            np.multiply(t[i, i], la + m, out=o[..., i, i])
+            o[..., i, i] += ms
+            for j in range(i + 1, dim):
+                k = o[..., i, j]
+                np.multiply(t[i, j], la, out=k)
+                k += m * t[i, j].transpose(0, 2, 1)
+                o[..., j, i] = k.transpose(0, 2, 1)
+    return out
+
+
+def element_stiffness(grads: np.ndarray, dx: np.ndarray, lam, mu) -> np.ndarray:
+    """Element stiffness matrices, shape (nel, 3 nb, 3 nb), of isotropic elasticity, from
+    gradients (nel, nqp, nbfun, 3) (:func:`scalar_gradients`): :func:`element_blocks` in the
+    vector-DOF order ``3 a + i``."""
+    return vector_order(element_blocks(grads.transpose(2, 3, 0, 1), dx, lam, mu))
+
+
+def vector_order(kb: np.ndarray) -> np.ndarray:
+    """Element matrices (nel, 3 nb, 3 nb) in the vector-DOF order ``3 a + i`` from the node
+    blocks (nel, nb, nb, 3, 3) of :func:`element_blocks` (a permutation copy)."""
+    nel, nb, _, dim, _ = kb.shape
+    return kb.transpose(0, 1, 3, 2, 4).reshape(nel, dim * nb, dim * nb)
 
 
 def vector_dofs(scalar_element_dofs: np.ndarray) -> np.ndarray:
@@ -99,8 +142,7 @@ def stiffness(basis, dofs: np.ndarray, pat: Pattern, lam, mu) -> sp.csr_matrix:
     grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
     for lo in range(0, nel, CHUNK):
         hi = min(nel, lo + CHUNK)
-        g = np.ascontiguousarray(grads_all[:, :, lo:hi].transpose(2, 3, 0, 1))
-        ke = element_stiffness(g, dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi])
+        ke = vector_order(element_blocks(grads_all[:, :, lo:hi], dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
         sl = pat.scatter[lo * nloc * nloc:hi * nloc * nloc]
         data += np.bincount(sl, weights=ke.ravel(), minlength=pat.nnz)
     return sp.csr_matrix((data, pat.indices, pat.indptr), shape=(pat.n, pat.n))

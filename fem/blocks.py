@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from .assembly import element_stiffness
+from .assembly import CHUNK, element_blocks
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,14 +70,15 @@ class BlockPattern:
     def assemble(self, basis, lam, mu) -> sp.bsr_matrix:
         return stiffness(basis, self, lam, mu)
 
-    def add(self, out: np.ndarray, lo: int, element_matrices: np.ndarray) -> None:
-        """Add element matrices (c, 3 nb, 3 nb) of elements lo .. lo + c into ``out`` (nnz, 3, 3)."""
-        c, m, _ = element_matrices.shape
-        nb = m // 3
-        ke = element_matrices.reshape(c, nb, 3, nb, 3).transpose(0, 1, 3, 2, 4).reshape(-1, 9)
-        idx = self.pos[lo:lo + c].reshape(-1)
-        for comp in range(9):  # one bincount per block entry: no (3 nb)^2 index array is ever formed
-            out.reshape(-1, 9)[:, comp] += np.bincount(idx, weights=ke[:, comp], minlength=out.shape[0])
+    def scatter(self, lo: int, element_blocks: np.ndarray) -> np.ndarray:
+        """The global blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c
+        (``fem.assembly.element_blocks``): one product of a 0/1 scatter matrix (nnz x c nb^2, one
+        entry per column, built from ``pos`` as it is: no sort) with the blocks as rows of 9; no
+        (3 nb)^2 index array is ever formed."""
+        c, nb = element_blocks.shape[:2]
+        m = c * nb * nb
+        s = sp.csc_matrix((np.ones(m), self.pos[lo:lo + c].reshape(-1), np.arange(m + 1)), shape=(self.nodes.nnz, m))
+        return (s @ element_blocks.reshape(m, 9)).reshape(-1, 3, 3)
 
 
 def element_pattern(node_dofs: np.ndarray, n_nodes: int) -> BlockPattern:
@@ -107,7 +108,9 @@ class Reduction:
     rotation: np.ndarray       # (3, 3)
     reduced: NodePattern
 
-    def reduce(self, k: sp.bsr_matrix) -> sp.csr_matrix:
+    def reduce(self, k: sp.bsr_matrix) -> sp.bsr_matrix:
+        """K_r as node blocks (BSR, sorted block indices: ``fem.solvers`` hands its upper block
+        triangle to PARDISO as it is)."""
         b = k.data[self.keep]
         if self.rot_left.any():
             b[self.rot_left] = np.einsum("ji,ejk->eik", self.rotation, b[self.rot_left])
@@ -119,8 +122,7 @@ class Reduction:
         for comp in range(9):
             out[:, comp] = np.bincount(self.target, weights=flat[:, comp], minlength=nb)
         n = 3 * self.reduced.n
-        return sp.bsr_matrix((out.reshape(nb, 3, 3), self.reduced.indices, self.reduced.indptr),
-                             shape=(n, n)).tocsr()
+        return sp.bsr_matrix((out.reshape(nb, 3, 3), self.reduced.indices, self.reduced.indptr), shape=(n, n))
 
 
 def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
@@ -136,19 +138,23 @@ def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
                      reduced=red)
 
 
-def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = 4096) -> sp.bsr_matrix:
-    """Global stiffness as node blocks (BSR), element matrices batched as in ``fem.assembly``."""
+def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = CHUNK) -> sp.bsr_matrix:
+    """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of ``chunk`` elements at a
+    time (bounds the temporary memory, about 30 kB per HexS2 element), scattered by :meth:`BlockPattern.scatter`."""
     nel = pattern.pos.shape[0]
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
     grads_all = getattr(basis, "grads", None)  # fem.cells.CellValues holds them stacked already
     if grads_all is None:
         grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
-    out = np.zeros((pattern.nodes.nnz, 3, 3))
+    out = None
     for lo in range(0, nel, chunk):
         hi = min(nel, lo + chunk)
-        g = np.ascontiguousarray(grads_all[:, :, lo:hi].transpose(2, 3, 0, 1))
-        pattern.add(out, lo, element_stiffness(g, basis.dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
+        part = pattern.scatter(lo, element_blocks(grads_all[:, :, lo:hi], basis.dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
+        if out is None:
+            out = part
+        else:
+            out += part
     return pattern.bsr(out)
 
 
@@ -173,3 +179,17 @@ def upper_triangle(k: sp.csr_matrix) -> sp.csr_matrix:
     ptr = np.zeros(k.shape[0] + 1, dtype=k.indptr.dtype)
     np.cumsum(np.bincount(rows[mask], minlength=k.shape[0]), out=ptr[1:])
     return sp.csr_matrix((k.data[mask], k.indices[mask], ptr), shape=k.shape)
+
+
+def upper_blocks(k: sp.bsr_matrix) -> sp.bsr_matrix:
+    """The upper block triangle (block column >= block row, diagonal blocks whole) of a BSR matrix
+    with sorted block indices: one mask over its blocks. For a symmetric matrix it holds the upper
+    triangle of every diagonal block and each off-diagonal entry once, so it is the matrix that
+    PARDISO's BSR input for symmetric types (``iparm[36] > 0``) describes."""
+    r, _ = k.blocksize
+    nbr = k.shape[0] // r
+    rows = np.repeat(np.arange(nbr), np.diff(k.indptr))
+    mask = k.indices >= rows
+    ptr = np.zeros(nbr + 1, dtype=k.indptr.dtype)
+    np.cumsum(np.bincount(rows[mask], minlength=nbr), out=ptr[1:])
+    return sp.bsr_matrix((k.data[mask], k.indices[mask], ptr), shape=k.shape)

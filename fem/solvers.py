@@ -11,13 +11,14 @@ import glob
 import importlib.util
 import os
 import sys
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .blocks import upper_triangle
+from .blocks import upper_blocks, upper_triangle
 from .errors import FemError, out_of_range
 
 #: Memory of a direct solve per unknown, measured (``bench/bench_ccx.py``, docs/benchmarks.md
@@ -161,7 +162,10 @@ def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
     if name == "pardiso":
         ps = _pardiso()
         try:
-            u = ps.solve(upper_triangle(k) if k.has_sorted_indices else sp.triu(k, format="csr"), f)
+            if _blocked(k) and hasattr(ps, "_call_pardiso"):
+                u = _pardiso_blocks(ps, k, f)
+            else:
+                u = ps.solve(upper_triangle(k.tocsr()) if k.has_sorted_indices else sp.triu(k, format="csr"), f)
         except Exception as exc:  # noqa: BLE001 - pypardiso raises a bare Exception on a zero pivot
             ps.free_memory(everything=True)
             if "error code" not in str(exc):
@@ -173,3 +177,51 @@ def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
         from sksparse.cholmod import cholesky
         return cholesky(sp.csc_matrix(k))(f)
     return spla.spsolve(sp.csc_matrix(k), f, permc_spec="MMD_AT_PLUS_A")
+
+
+def _blocked(k: sp.spmatrix) -> bool:
+    return sp.issparse(k) and k.format == "bsr" and k.blocksize == (3, 3) and bool(k.has_sorted_indices)
+
+
+#: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual and
+#: ``PyPardisoSolver.set_iparm``): 1 = user values; 2 = METIS nested dissection (the default);
+#: 10 = pivot perturbation 1e-8 (the symmetric default); 18 = -1, report nnz(L); 37 = 3, the
+#: matrix in BSR format with 3 x 3 blocks. Everything else 0 = default (no scaling or matching,
+#: in-core, 1-based indices, iterative refinement only after perturbed pivots, which a positive
+#: definite matrix does not produce).
+BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 37: 3}
+
+
+@dataclass(frozen=True)
+class _Blocks:
+    """What pypardiso's ``_call_pardiso`` reads of a matrix (``shape[0]``: the block rows)."""
+
+    shape: tuple[int, int]
+    indptr: np.ndarray
+    indices: np.ndarray
+    data: np.ndarray
+
+
+def _pardiso_blocks(ps, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
+    """Solve with PARDISO on the upper block triangle of ``k`` in its BSR input (``iparm[36] = 3``).
+
+    Measured on the reduced 39.8k-DOF open turn (one thread, docs/benchmarks.md 2026-12-16):
+    analysis + factorisation + solve 0.39-0.41 s here against 0.68-0.70 s for the same matrix's
+    scalar upper triangle in CSR: the fill-reducing ordering and the symbolic factorisation work
+    on the 13.3k-node graph instead of the 39.8k-DOF one (METIS 0.07 s instead of 0.17 s, the
+    symbolic phase 0.01 s instead of 0.1 s), with the same nnz(L) (1.60M blocks = 14.4M entries);
+    and no scalar CSR copy or triangle of K is built. pypardiso's ``solve`` takes CSR or CSC
+    only; its ``_call_pardiso`` hands any (indptr, indices, data) to MKL as they are."""
+    ku = upper_blocks(k)
+    nbr = ku.shape[0] // 3
+    # 1-based indexing (pypardiso adds 1): MKL reads each block column-major
+    a = _Blocks((nbr, nbr), ku.indptr, ku.indices, np.ascontiguousarray(ku.data.transpose(0, 2, 1)))
+    saved = ps.iparm.copy()
+    ps.iparm[:] = 0
+    for i, v in BLOCK_IPARM.items():
+        ps.set_iparm(i, v)
+    ps.set_phase(13)
+    try:
+        return ps._call_pardiso(a, np.asfortranarray(f, dtype=float))
+    finally:
+        ps.iparm[:] = saved

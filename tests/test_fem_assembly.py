@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 from skfem import Basis, ElementVector, MeshHex, MeshTet, asm
 from skfem.models.elasticity import lame_parameters, linear_elasticity
 
@@ -109,3 +110,37 @@ def test_pattern_scatter_reuses_topology():
     k_ref = asm(linear_elasticity(LAM, MU), Basis(m2, ElementVector(spec.make()), intorder=4))
     k = assembly.stiffness(b2, d, pat, LAM, MU)
     assert abs(k - k_ref).max() <= 1e-13 * abs(k_ref).max()
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
+def test_node_blocks_equal_skfem_asm_with_a_material_per_element(name, monkeypatch):
+    """The node-block kernel (fem.assembly.element_blocks, several cache passes and scatter
+    batches) against skfem's asm of the same weak form with lam, mu scaled per element."""
+    from skfem import BilinearForm
+    from skfem.helpers import ddot, eye, sym_grad, trace
+
+    from fem import blocks
+
+    monkeypatch.setattr(assembly, "CACHE_CHUNK", 5)
+    spec = ELEMENTS[name]
+    m = _mesh(spec.mesh_kind)
+    b = Basis(m, spec.make(), intorder=spec.intorder)
+    vb = Basis(m, ElementVector(spec.make()), intorder=spec.intorder)
+    s = np.random.default_rng(1).uniform(0.5, 2.0, m.t.shape[1])  # a material scale per element
+
+    @BilinearForm
+    def weighted(u, v, w):
+        eps_u, eps_v = sym_grad(u), sym_grad(v)
+        return w.s * ddot(2.0 * MU * eps_u + LAM * eye(trace(eps_u), 3), eps_v)
+
+    k_ref = asm(weighted, vb, s=np.repeat(s[:, None], b.dx.shape[1], axis=1))
+    k = blocks.stiffness(b, blocks.element_pattern(b.element_dofs.T, b.N), LAM * s, MU * s, chunk=7)
+    assert k.blocksize == (3, 3)
+    assert abs(k.tocsr() - k_ref).max() <= 1e-13 * abs(k_ref).max()
+    # the vector-DOF order of the same kernel (the weld's element matrices)
+    ke = assembly.element_stiffness(assembly.scalar_gradients(b), b.dx, LAM, MU)
+    d = assembly.vector_dofs(b.element_dofs)
+    k_vec = sp.csr_matrix((ke.ravel(), (np.repeat(d, d.shape[1], axis=1).ravel(), np.tile(d, (1, d.shape[1])).ravel())),
+                          shape=k_ref.shape)
+    k_one = asm(linear_elasticity(LAM, MU), vb)
+    assert abs(k_vec - k_one).max() <= 1e-13 * abs(k_one).max()

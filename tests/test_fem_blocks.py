@@ -83,3 +83,16 @@ def test_upper_triangle_equals_scipy_triu():
     got = blocks.upper_triangle(a)
     ref = sp.triu(a, format="csr")
     assert abs(got - ref).max() == 0.0 and got.nnz == ref.nnz
+
+
+def test_upper_blocks_hold_the_upper_triangle_once():
+    """The upper block triangle of a symmetric BSR matrix: together with its transpose, less the
+    diagonal blocks counted twice, it is the matrix; its scalar upper triangle is scipy's triu."""
+    rng = np.random.default_rng(2)
+    a = sp.random(120, 120, density=0.08, random_state=rng, format="csr")
+    a = (a + a.T + sp.eye(120)).tobsr(blocksize=(3, 3))
+    a.sort_indices()
+    u = blocks.upper_blocks(a)
+    diag = sp.block_diag([a.tocsr()[3 * i:3 * i + 3, 3 * i:3 * i + 3] for i in range(40)])
+    assert abs(u + u.T - diag - a).max() == 0.0
+    assert abs(sp.triu(u) - sp.triu(a)).max() == 0.0 and sp.tril(u, -3).nnz == 0

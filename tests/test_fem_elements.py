@@ -73,3 +73,35 @@ def test_auto_solver_takes_superlu_for_small_systems():
     """fem.solvers.SMALL_DOFS: the measured crossover (bench/bench_solvers.py)."""
     assert solvers.choose("auto", n_dofs=330) == "scipy"
     assert solvers.choose("auto", n_dofs=50_000) == solvers.available()[0]
+
+
+def test_pardiso_node_blocks_equal_its_scalar_input_and_superlu():
+    """PARDISO on K_r's 3 x 3 blocks (BSR input, what fem.solve hands it) against the same matrix
+    as a scalar CSR upper triangle (PARDISO's default input) and against SuperLU; the block
+    input leaves the shared solver's parameters as they were."""
+    if "pardiso" not in solvers.available():
+        pytest.skip("pypardiso not installed")
+    from fem.analysis import load_vector, topology
+    from fem.cells import cell_values
+    from fem import blocks
+
+    sm = sector(nr=6, nc=3, nl=2, extent_deg=6.0)
+    spec = fem.element_spec("HexS2")
+    topo = topology(sm, "HexS2", "helical")
+    b = cell_values(sm.mesh, spec.make(), topo.element_dofs, topo.n_scalar, intorder=spec.intorder)
+    kr = topo.reduction.reduce(blocks.stiffness(b, topo.pattern, MAT.lame_lambda_pa, MAT.shear_modulus_pa))
+    fr = topo.t.T @ load_vector(sm, b, spec, MAT, LOADS)[0]
+    assert kr.format == "bsr" and kr.blocksize == (3, 3)
+    before = solvers._pardiso().iparm.copy()
+    u_blocks = solvers._direct(kr, fr, "pardiso")
+    assert np.array_equal(solvers._pardiso().iparm, before)
+    u_csr = solvers._direct(kr.tocsr(), fr, "pardiso")
+    u_lu = solvers._direct(kr, fr, "scipy")
+    scale = np.abs(u_lu).max()
+    assert np.abs(u_blocks - u_lu).max() <= 1e-9 * scale and np.abs(u_csr - u_lu).max() <= 1e-9 * scale
+    assert solvers.residual(kr, u_blocks, fr) <= 1e-9
+    # a matrix that is not positive definite is refused by the same path, not answered
+    bad = kr.copy()
+    bad.data[:] *= -1.0
+    with pytest.raises(fem.FemError, match="PARDISO"):
+        solvers._direct(bad, fr, "pardiso")
