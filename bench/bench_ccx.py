@@ -14,9 +14,14 @@ fresh process with one thread (``OMP_NUM_THREADS``, ``MKL_NUM_THREADS``,
   figure), and the ``limit``: the direct solve of the reduced system alone (one factorisation
   and back-substitution, ``seconds.solve`` of the cold call);
 - ``skfem``: stock scikit-fem (``asm(linear_elasticity)`` on an ``ElementVector`` basis,
-  ``condense``, ``solve``), on the smaller meshes only (``--stock-max-dofs``).
+  ``condense``, ``solve``), on the smaller meshes only (``--stock-max-dofs``);
+- ``fem_other`` (with ``--other DIR``, a checkout of other code, e.g. ``git worktree add --detach
+  /tmp/base main``): the same ``fem`` child run on that checkout, in the same rounds.
 
-    python bench/bench_ccx.py [--rounds 2] [--mesh 10x2x30 ...]
+The last line per mesh (``bench: "summary"``) gives the medians over the rounds of
+``fem.solve`` cold / ``ccx`` cold of the same round (and of the other checkout's).
+
+    python bench/bench_ccx.py [--rounds 2] [--mesh 10x2x30 ...] [--other DIR]
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import os
 import platform
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -86,10 +92,10 @@ def emit(**kw):
     print(json.dumps(kw), flush=True)
 
 
-def child(mesh_name: str, what: str) -> dict:
-    env = dict(os.environ, **ONE_THREAD, PYTHONPATH=str(ROOT))
+def child(mesh_name: str, what: str, root: Path = ROOT) -> dict:
+    env = dict(os.environ, **ONE_THREAD, PYTHONPATH=str(root))
     out = subprocess.run([sys.executable, "-c", CHILD, mesh_name, what], capture_output=True, text=True, env=env,
-                         cwd=ROOT, check=True)
+                         cwd=root, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -123,21 +129,29 @@ def main() -> int:
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--mesh", action="append", default=None, help="radial x layers x circumferential")
     ap.add_argument("--stock-max-dofs", type=int, default=25_000)
+    ap.add_argument("--other", default=None, help="another checkout whose fem.solve runs in the same rounds")
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
+    other = Path(args.other).resolve() if args.other else None
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.mesh or MESHES:
             deck = write_deck(name, Path(tmp))
-            dofs = None
+            ratios = {"fem": [], "fem_other": []}
             for rnd in range(args.rounds):
                 cold = run_ccx(deck)
                 warm = run_ccx(deck)
                 emit(bench="ccx", mesh=name, round=rnd, ccx_cold_s=cold, ccx_warm_s=warm)
                 r = child(name, "fem")
-                dofs = r["dofs"]
                 emit(bench="fem", mesh=name, round=rnd, **r)
-                if dofs <= args.stock_max_dofs:
+                ratios["fem"].append(r["cold_s"] / cold)
+                if other is not None:
+                    ro = child(name, "fem", other)
+                    emit(bench="fem_other", mesh=name, round=rnd, other=str(other), **ro)
+                    ratios["fem_other"].append(ro["cold_s"] / cold)
+                if r["dofs"] <= args.stock_max_dofs:
                     emit(bench="skfem", mesh=name, round=rnd, **child(name, "skfem"))
+            emit(bench="summary", mesh=name, rounds=args.rounds,
+                 **{f"{k}_cold_over_ccx_cold": statistics.median(v) for k, v in ratios.items() if v})
     return 0
 
 
