@@ -72,13 +72,20 @@ class BlockPattern:
 
     def scatter(self, lo: int, element_blocks: np.ndarray) -> np.ndarray:
         """The global blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c
-        (``fem.assembly.element_blocks``): one product of a 0/1 scatter matrix (nnz x c nb^2, one
-        entry per column, built from ``pos`` as it is: no sort) with the blocks as rows of 9; no
-        (3 nb)^2 index array is ever formed."""
-        c, nb = element_blocks.shape[:2]
-        m = c * nb * nb
-        s = sp.csc_matrix((np.ones(m), self.pos[lo:lo + c].reshape(-1), np.arange(m + 1)), shape=(self.nodes.nnz, m))
-        return (s @ element_blocks.reshape(m, 9)).reshape(-1, 3, 3)
+        (``fem.assembly.element_blocks``), by :func:`add_blocks`: no (3 nb)^2 index array is ever formed."""
+        c = element_blocks.shape[0]
+        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nodes.nnz)
+
+
+def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int) -> np.ndarray:
+    """out[t] = the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3): one product of
+    a 0/1 scatter matrix (nnz x m, one entry per column, built from ``target`` as it is, no sort)
+    with the blocks as rows of 9 (scipy's compiled CSC kernel; measured against 9 bincounts, one
+    per block entry, on the 39.8k-DOF turn: 0.03-0.06 s against 0.03 s warm, but one output
+    array instead of nine, which is what a cold process pays for in page faults)."""
+    m = target.size
+    s = sp.csc_matrix((np.ones(m), target, np.arange(m + 1)), shape=(nnz, m))
+    return (s @ blocks.reshape(m, 9)).reshape(nnz, 3, 3)
 
 
 def element_pattern(node_dofs: np.ndarray, n_nodes: int) -> BlockPattern:
@@ -107,6 +114,7 @@ class Reduction:
     rot_right: np.ndarray      # (nkept,) the column node is a slave
     rotation: np.ndarray       # (3, 3)
     reduced: NodePattern
+    one_to_one: bool = False   # target == arange: no block of K_r is a sum (no slaves), K_r is a gather
 
     def reduce(self, k: sp.bsr_matrix) -> sp.bsr_matrix:
         """K_r as node blocks (BSR, sorted block indices: ``fem.solvers`` hands its upper block
@@ -116,13 +124,9 @@ class Reduction:
             b[self.rot_left] = np.einsum("ji,ejk->eik", self.rotation, b[self.rot_left])
         if self.rot_right.any():
             b[self.rot_right] = b[self.rot_right] @ self.rotation
-        nb = self.reduced.nnz
-        out = np.empty((nb, 9))
-        flat = b.reshape(-1, 9)
-        for comp in range(9):
-            out[:, comp] = np.bincount(self.target, weights=flat[:, comp], minlength=nb)
+        out = b if self.one_to_one else add_blocks(self.target, b, self.reduced.nnz)
         n = 3 * self.reduced.n
-        return sp.bsr_matrix((out.reshape(nb, 3, 3), self.reduced.indices, self.reduced.indptr), shape=(n, n))
+        return sp.bsr_matrix((out, self.reduced.indices, self.reduced.indptr), shape=(n, n))
 
 
 def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
@@ -135,7 +139,7 @@ def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
     red, target = node_pattern(node_col[r[keep]], node_col[c[keep]], m)
     rot = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
     return Reduction(keep=keep, target=target, rot_left=slave[r[keep]], rot_right=slave[c[keep]], rotation=rot,
-                     reduced=red)
+                     reduced=red, one_to_one=bool(np.array_equal(target, np.arange(target.size))))
 
 
 def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = CHUNK) -> sp.bsr_matrix:

@@ -7,11 +7,11 @@ A model too large for the memory of this machine is refused before it is attempt
 
 from __future__ import annotations
 
+import ctypes
 import glob
 import importlib.util
 import os
 import sys
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -161,11 +161,10 @@ def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto") -> tuple[np.n
 def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
     if name == "pardiso":
         ps = _pardiso()
+        if _blocked(k):
+            return _pardiso_blocks(ps.libmkl, k, f)
         try:
-            if _blocked(k) and hasattr(ps, "_call_pardiso"):
-                u = _pardiso_blocks(ps, k, f)
-            else:
-                u = ps.solve(upper_triangle(k.tocsr()) if k.has_sorted_indices else sp.triu(k, format="csr"), f)
+            u = ps.solve(upper_triangle(k.tocsr()) if k.has_sorted_indices else sp.triu(k, format="csr"), f)
         except Exception as exc:  # noqa: BLE001 - pypardiso raises a bare Exception on a zero pivot
             ps.free_memory(everything=True)
             if "error code" not in str(exc):
@@ -180,48 +179,59 @@ def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
 
 
 def _blocked(k: sp.spmatrix) -> bool:
-    return sp.issparse(k) and k.format == "bsr" and k.blocksize == (3, 3) and bool(k.has_sorted_indices)
+    return (sp.issparse(k) and k.format == "bsr" and k.blocksize == (3, 3) and bool(k.has_sorted_indices)
+            and ctypes.sizeof(ctypes.c_void_p) == 8)
 
 
-#: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual and
-#: ``PyPardisoSolver.set_iparm``): 1 = user values; 2 = METIS nested dissection (the default);
-#: 10 = pivot perturbation 1e-8 (the symmetric default); 18 = -1, report nnz(L); 37 = 3, the
-#: matrix in BSR format with 3 x 3 blocks. Everything else 0 = default (no scaling or matching,
-#: in-core, 1-based indices, iterative refinement only after perturbed pivots, which a positive
-#: definite matrix does not produce).
+#: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual):
+#: 1 = user values; 2 = METIS nested dissection (the default); 10 = pivot perturbation 1e-8
+#: (the symmetric default); 18 = -1, report nnz(L); 37 = 3, the matrix in BSR format with
+#: 3 x 3 blocks. Everything else 0 = default (no scaling or matching, in-core, 1-based indices,
+#: iterative refinement only after perturbed pivots, which a positive definite matrix does not
+#: produce).
 BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 37: 3}
 
 
-@dataclass(frozen=True)
-class _Blocks:
-    """What pypardiso's ``_call_pardiso`` reads of a matrix (``shape[0]``: the block rows)."""
-
-    shape: tuple[int, int]
-    indptr: np.ndarray
-    indices: np.ndarray
-    data: np.ndarray
-
-
-def _pardiso_blocks(ps, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
-    """Solve with PARDISO on the upper block triangle of ``k`` in its BSR input (``iparm[36] = 3``).
+def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
+    """Solve K u = f with MKL PARDISO (``lib``: the libmkl_rt that pypardiso loaded), real symmetric
+    positive definite (mtype 2), on the upper block triangle of ``k`` in PARDISO's BSR input
+    (``iparm[36] = 3``): analysis, factorisation and solve in one call (phase 13), then all of its
+    memory released (phase -1). pypardiso's ``solve`` takes CSR or CSC only, hence this call.
 
     Measured on the reduced 39.8k-DOF open turn (one thread, docs/benchmarks.md 2026-12-16):
-    analysis + factorisation + solve 0.39-0.41 s here against 0.68-0.70 s for the same matrix's
-    scalar upper triangle in CSR: the fill-reducing ordering and the symbolic factorisation work
-    on the 13.3k-node graph instead of the 39.8k-DOF one (METIS 0.07 s instead of 0.17 s, the
-    symbolic phase 0.01 s instead of 0.1 s), with the same nnz(L) (1.60M blocks = 14.4M entries);
-    and no scalar CSR copy or triangle of K is built. pypardiso's ``solve`` takes CSR or CSC
-    only; its ``_call_pardiso`` hands any (indptr, indices, data) to MKL as they are."""
+    0.39-0.41 s against 0.68-0.70 s for the same matrix's scalar upper triangle in CSR
+    (pypardiso's input): the fill-reducing ordering and the symbolic factorisation work on the
+    13.3k-node graph instead of the 39.8k-DOF one (METIS 0.07 s instead of 0.17 s, the symbolic
+    phase 0.01 s instead of 0.1 s), with the same nnz(L) (14.4M); no iterative refinement steps
+    (two in the CSR default); and no scalar CSR copy or triangle of K is built."""
     ku = upper_blocks(k)
     nbr = ku.shape[0] // 3
-    # 1-based indexing (pypardiso adds 1): MKL reads each block column-major
-    a = _Blocks((nbr, nbr), ku.indptr, ku.indices, np.ascontiguousarray(ku.data.transpose(0, 2, 1)))
-    saved = ps.iparm.copy()
-    ps.iparm[:] = 0
+    # 1-based indices; MKL reads each block column-major in 1-based BSR
+    data = np.ascontiguousarray(ku.data.transpose(0, 2, 1))
+    ia = (ku.indptr + 1).astype(np.int32)
+    ja = (ku.indices + 1).astype(np.int32)
+    b = np.ascontiguousarray(f, dtype=float)
+    x = np.zeros_like(b)
+    pt = np.zeros(64, dtype=np.int64)
+    iparm = np.zeros(64, dtype=np.int32)
     for i, v in BLOCK_IPARM.items():
-        ps.set_iparm(i, v)
-    ps.set_phase(13)
-    try:
-        return ps._call_pardiso(a, np.asfortranarray(f, dtype=float))
-    finally:
-        ps.iparm[:] = saved
+        iparm[i - 1] = v
+    err = _pardiso_call(lib, pt, 13, nbr, data, ia, ja, iparm, b, x)
+    _pardiso_call(lib, pt, -1, nbr, data, ia, ja, iparm, b, x)  # bounded memory: keep no factorisation
+    if err != 0:
+        raise _ill_conditioned(k.shape[0], f"not computed (PARDISO error code {err})")
+    return x
+
+
+def _pardiso_call(lib, pt, phase: int, n: int, data, ia, ja, iparm, b, x) -> int:
+    """One call of MKL's ``pardiso`` (maxfct = mnum = 1, mtype = 2, one right-hand side)."""
+    i32 = ctypes.POINTER(ctypes.c_int32)
+    f64 = ctypes.POINTER(ctypes.c_double)
+    one = ctypes.c_int32(1)
+    err = ctypes.c_int32(0)
+    lib.pardiso(pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), ctypes.byref(one), ctypes.byref(one),
+                ctypes.byref(ctypes.c_int32(2)), ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(n)),
+                data.ctypes.data_as(f64), ia.ctypes.data_as(i32), ja.ctypes.data_as(i32),
+                np.zeros(0, dtype=np.int32).ctypes.data_as(i32), ctypes.byref(one), iparm.ctypes.data_as(i32),
+                ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64), ctypes.byref(err))
+    return int(err.value)

@@ -77,8 +77,7 @@ def test_auto_solver_takes_superlu_for_small_systems():
 
 def test_pardiso_node_blocks_equal_its_scalar_input_and_superlu():
     """PARDISO on K_r's 3 x 3 blocks (BSR input, what fem.solve hands it) against the same matrix
-    as a scalar CSR upper triangle (PARDISO's default input) and against SuperLU; the block
-    input leaves the shared solver's parameters as they were."""
+    as a scalar CSR upper triangle (pypardiso's input) and against SuperLU."""
     if "pardiso" not in solvers.available():
         pytest.skip("pypardiso not installed")
     from fem.analysis import load_vector, topology
@@ -92,9 +91,7 @@ def test_pardiso_node_blocks_equal_its_scalar_input_and_superlu():
     kr = topo.reduction.reduce(blocks.stiffness(b, topo.pattern, MAT.lame_lambda_pa, MAT.shear_modulus_pa))
     fr = topo.t.T @ load_vector(sm, b, spec, MAT, LOADS)[0]
     assert kr.format == "bsr" and kr.blocksize == (3, 3)
-    before = solvers._pardiso().iparm.copy()
     u_blocks = solvers._direct(kr, fr, "pardiso")
-    assert np.array_equal(solvers._pardiso().iparm, before)
     u_csr = solvers._direct(kr.tocsr(), fr, "pardiso")
     u_lu = solvers._direct(kr, fr, "scipy")
     scale = np.abs(u_lu).max()
