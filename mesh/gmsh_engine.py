@@ -98,13 +98,44 @@ def _build(geom, spec, radii, heights, lead):
     return tags, xyz.reshape(-1, 3).T, enodes.reshape(-1, 8).T
 
 
+#: Gmsh's topologies by everything they depend on: (key, (node_index, hexes, layer)), newest last.
+_TOPOLOGIES: list = []
+#: How many are kept (a sweep or a life distribution meshes the same grid again and again).
+KEEP_TOPOLOGIES = 16
+
+
 def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heights: np.ndarray):
-    """(node_index (3, N), hexes (8, n_el) in skfem order, element layer) from a Gmsh twisted extrusion."""
-    s = geom.sign
+    """(node_index (3, N), hexes (8, n_el) in skfem order, element layer) from a Gmsh twisted extrusion.
+
+    What Gmsh returns here is a structured grid's topology: which structured index (i, j, k)
+    every node has and which nodes form each hexahedron. It depends on the grid's counts, the
+    extent and the twist's sense, not on the radii, pitch or thickness (the caller sets every
+    position from the indices), so it is kept by those and a new geometry on the same grid
+    (a sweep's next design, a life distribution's next sample, a worn flight's regeneration at
+    the same radial count) reuses it. Measured: a Gmsh build was 5 ms of the about 90 ms of a
+    sample's life (2-3 builds each; docs/benchmarks.md, "cold start"). tests/test_mesh_gmsh.py
+    checks that a kept topology equals a fresh Gmsh build of another geometry exactly.
+    """
     c = geom.lead_per_rad_m
     t_max = float(heights[:, -1].max())
     # pitch -> 0: Gmsh glues a full turn's end face onto its start face, and below H = 2 t the
     # axial recovery of theta is ambiguous; build with an auxiliary lead of 4 t_max per turn then
+    aux = not c * 2.0 * math.pi >= 2.0 * t_max
+    key = (radii.size, spec.kind, spec.extent_rad, spec.start_rad, spec.circumferential_elements,
+           spec.thickness_layers, spec.hardfacing_layers, spec.circumferential_nodes, geom.sign, aux)
+    for k, value in _TOPOLOGIES:
+        if k == key:
+            return tuple(a.copy() for a in value)
+    value = _gmsh_topology(geom, spec, radii, heights)
+    _TOPOLOGIES.append((key, value))
+    del _TOPOLOGIES[:-KEEP_TOPOLOGIES]
+    return tuple(a.copy() for a in value)
+
+
+def _gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heights: np.ndarray):
+    s = geom.sign
+    c = geom.lead_per_rad_m
+    t_max = float(heights[:, -1].max())
     c_build = c if c * 2.0 * math.pi >= 2.0 * t_max else 4.0 * t_max / (2.0 * math.pi)
     tags, p, hexes = _build(geom, spec, radii, heights, s * c_build)
     expected = (radii.size - 1) * spec.circumferential_elements * spec.layers

@@ -142,3 +142,27 @@ def test_builds_in_worker_processes():
         vols = list(pool.map(_sector_volume, range(4)))
     ref = math.radians(2.0) * (RA - RI) * (RI * (2 * 0.010 + 0.005) + RA * (0.010 + 2 * 0.005)) / 6
     np.testing.assert_allclose(vols, ref, rtol=1e-3)
+
+
+@pytest.mark.parametrize("hardfacing_m", [None, 0.002])
+def test_a_kept_gmsh_topology_equals_a_fresh_build_of_another_geometry(hardfacing_m):
+    """mesh.gmsh_engine keeps Gmsh's topology by the grid's counts: a second geometry on the
+    same grid and twist sense (other radii, pitch, thickness, grading; a steep pitch) gets
+    exactly the connectivity, node indices and positions a fresh Gmsh build gives it."""
+    from mesh import gmsh_engine
+
+    others = [FlightGeometry(0.03, 0.12, 0.40), FlightGeometry(0.025, 0.09, 0.22, handedness="left"),
+              FlightGeometry(RI, RA, 0.012)]
+    kw = dict(extent_deg=30.0, radial_elements=6, circumferential_elements=5, thickness_layers=2,
+              engine="gmsh", hardfacing_thickness_m=hardfacing_m)
+    for geom, prof in zip(others, (ThicknessProfile.constant(0.012), PROF, ThicknessProfile.constant(0.004))):
+        gmsh_engine._TOPOLOGIES.clear()
+        fresh = build_flight(geom, prof, radial_grading=1.1, **kw)
+        gmsh_engine._TOPOLOGIES.clear()
+        build_flight(FlightGeometry(RI, RA, 0.15, handedness=geom.handedness), PROF, **kw)  # fills it
+        n_kept = len(gmsh_engine._TOPOLOGIES)
+        kept = build_flight(geom, prof, radial_grading=1.1, **kw)
+        assert len(gmsh_engine._TOPOLOGIES) == n_kept  # no new Gmsh run for the same grid
+        np.testing.assert_array_equal(kept.mesh.t, fresh.mesh.t)
+        np.testing.assert_array_equal(kept.node_index, fresh.node_index)
+        np.testing.assert_array_equal(kept.mesh.p, fresh.mesh.p)
