@@ -1,11 +1,12 @@
 """The jam scene: patch convergence over three levels, its cost, and a life with the jam scene.
 
-    python bench/bench_jam.py [--levels 3] [--life]
+    python bench/bench_jam.py [--levels 3] [--life | --life-only [--rounds N]]
 
 Prints JSON lines: one per level (DOFs, stress under the lump and at the weld, seconds) on
 the new flight and on the flight worn to the thickness limit, the observed orders
-p = log2((f1 - f2) / (f2 - f3)) of the three levels, and with ``--life`` the default
-LX-200 life without and with the jam scene, side by side in one run.
+p = log2((f1 - f2) / (f2 - f3)) of the three levels, and with ``--life`` (or only it, ``--life-only
+[--rounds N]``) the default LX-200 life with the jam scene screened and as the full loop, and
+without the jam scene, per kinematics, interleaved in one run (compute, solve counts, trips).
 """
 
 from __future__ import annotations
@@ -54,25 +55,35 @@ def convergence(levels: int) -> None:
             print(json.dumps(out), flush=True)
 
 
-def life() -> None:
+def life(rounds: int = 1, kinematics: tuple[str, ...] = ("granular", "paper")) -> None:
+    """The default life with the jam scene, screened (``life.screening``, cases.screening) against
+    the full loop (every step solved), interleaved in one process, per kinematics; and without the
+    jam scene. Each line: compute (s), solve counts per reason and per scene, life and trips."""
     from cases.life import predict_life
 
-    for jam in (False, True):
-        case = load_case(LX200, [f"jam.enabled={str(jam).lower()}"])
-        t0 = time.perf_counter()
-        pred = predict_life(case)
-        print(json.dumps({"bench": "jam_life", "jam": jam, "life_hours": pred.life_hours,
-                          "governing": pred.governing_criterion, "evaluations": pred.evaluations,
-                          "seconds": time.perf_counter() - t0, "seconds_split": pred.seconds,
-                          "jam_first_trip": pred.scenes().get("jam", {}).get("first_trip"),
-                          "jam_first_trip_hours": pred.scenes().get("jam", {}).get("first_trip_hours")}), flush=True)
+    runs = [(k, jam, scr) for k in kinematics for jam, scr in ((True, True), (True, False), (False, True))]
+    for _ in range(rounds):
+        for kin, jam, scr in runs:
+            case = load_case(LX200, [f"jam.enabled={str(jam).lower()}", f"model.kinematics=\"{kin}\"",
+                                     f"life.screening={str(scr).lower()}"])
+            t0 = time.perf_counter()
+            pred = predict_life(case)
+            print(json.dumps({"bench": "jam_life", "kinematics": kin, "jam": jam, "screening": scr,
+                              "seconds": time.perf_counter() - t0, "life_hours": pred.life_hours,
+                              "governing": pred.governing_criterion, "evaluations": pred.evaluations,
+                              "solves": pred.solves, "scene_solves": pred.scene_solves,
+                              "trips": {n: c.trip_hours for n, c in pred.criteria.items()},
+                              "seconds_split": pred.seconds}), flush=True)
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--levels", type=int, default=3)
-    ap.add_argument("--life", action="store_true")
+    ap.add_argument("--life", action="store_true", help="the jam life, screened against the full loop")
+    ap.add_argument("--life-only", action="store_true", help="only the life (no convergence levels)")
+    ap.add_argument("--rounds", type=int, default=1)
     a = ap.parse_args()
-    convergence(a.levels)
-    if a.life:
-        life()
+    if not a.life_only:
+        convergence(a.levels)
+    if a.life or a.life_only:
+        life(a.rounds)

@@ -170,23 +170,22 @@ class JamModel:
         new_flight = adapters.new_flight_profile(case)
         patch = self.setup.patch(self.setup.outer_radius_m)
         nodes = focus_nodes(patch.half_angle_rad, choice.patch_steps)
+        self.floor_m = thickness_floor_fraction * float(new_flight.thickness_m.min())  # as cases.models
         self.flight_mesh = mesh.build_flight(
             adapters.mesh_geometry(case), new_flight, turns=1, kind="hex",
             radial_elements=choice.radial_elements, circumferential_elements=nodes.size - 1,
             circumferential_nodes=nodes, thickness_layers=choice.thickness_layers,
-            radial_grading=choice.radial_grading, engine="numpy",
-            thickness_floor_m=thickness_floor_fraction * float(new_flight.thickness_m.min()))  # as cases.models
+            radial_grading=choice.radial_grading, engine="numpy", thickness_floor_m=self.floor_m)
 
-    def evaluate(self, radius_m, thickness_m, keep_fields: bool = False) -> JamStructure:
-        t0 = time.perf_counter()
+    def prepare(self, radius_m, thickness_m) -> PatchLoad | None:
+        """Morph the mesh to the profile (``mesh.morph``) without solving; the lump's patch on it
+        (None: the lump passes the gap). ``cases.screening`` bounds the demands from it."""
         profile = mesh.ThicknessProfile(radius_m=np.asarray(radius_m, float),
                                         thickness_m=np.asarray(thickness_m, float))
         self.flight_mesh = mesh.morph(self.flight_mesh, profile)
-        r_eff = float(self.flight_mesh.effective_outer_radius_m)
-        t1 = time.perf_counter()
-        patch = self.setup.patch(r_eff)
+        patch = self.setup.patch(float(self.flight_mesh.effective_outer_radius_m))
         if patch is None:
-            return JamStructure(0.0, 0.0, 0.0, self.setup.overhang_m(r_eff), 0, {"mesh": t1 - t0, "fem": 0.0})
+            return None
         radii = self.flight_mesh.radii_m
         edge_element = float(radii[-1] - radii[-2])
         if patch.outer_radius_m - patch.inner_radius_m < edge_element:
@@ -194,8 +193,24 @@ class JamModel:
             # radial element is spread over that element (resultant and torque unchanged); its
             # stress is then the mesh's, not the lump's (resolution limit of the jam model)
             patch = replace(patch, inner_radius_m=patch.outer_radius_m - edge_element)
+        return patch
+
+    def passing(self, seconds: dict | None = None) -> JamStructure:
+        """The jam scene where the lump passes the gap of the current mesh: no load, every demand 0."""
+        r_eff = float(self.flight_mesh.effective_outer_radius_m)
+        return JamStructure(0.0, 0.0, 0.0, self.setup.overhang_m(r_eff), 0, seconds or {})
+
+    def evaluate(self, radius_m, thickness_m, keep_fields: bool = False) -> JamStructure:
+        """The two jam demands on the profile; only the weld stations and the line under the patch are
+        recovered (``fem.solve(recover="weld")``), every stress field with ``keep_fields``."""
+        t0 = time.perf_counter()
+        patch = self.prepare(radius_m, thickness_m)
+        r_eff = float(self.flight_mesh.effective_outer_radius_m)
+        t1 = time.perf_counter()
+        if patch is None:
+            return self.passing({"mesh": t1 - t0, "fem": 0.0})
         res = fem.solve(self.flight_mesh, self.material, fem.Loads(patch=patch), ends="open", element="HexS2",
-                        solver=self.solver)
+                        solver=self.solver, recover="all" if keep_fields else "weld")
         scl = linearised_at(self.flight_mesh, res, self.material, patch.centre_radius_m, patch.centre_angle_rad)
         t2 = time.perf_counter()
         return JamStructure(patch_stress_pa=float(scl.stress_pa[0]), weld_stress_pa=float(res.weld_stress_pa),

@@ -29,8 +29,8 @@ geometric one (thickness, edge recession) by bisection on the wear state alone, 
 solve at the trip. The structure is solved only where it can change the answer
 (``cases.screening``, ``life.screening``): at the start, at every trip, at the end, and at
 the steps where a bound on the demands (stress ~ t^-2, deflection ~ t^-3 from the last
-solve; the peak away from the weld over the region of the thinner root) lets a structural
-margin reach zero; a solve that breaks that bound sends the loop back to its last solved step,
+solve; the peak away from the weld over the region of the thinner root; with ``jam.enabled`` the
+jam scene's stresses, solved together with the operating scene's) lets a structural margin reach zero; a solve that breaks that bound sends the loop back to its last solved step,
 solving every step from there (``on_step`` then sees those steps again);
 ``LifePrediction.solves`` says how many ran and why. The governing criterion is
 the first to trip. The loop goes on, for the other criteria, until every criterion has
@@ -59,7 +59,7 @@ from .selection import choose
 
 # the result types live in cases.life_results; re-exported here, where callers have always found them
 from .life_results import (CRITERIA, JAM_CRITERIA, SCENE, SECONDS_PER_HOUR, THICKNESS_DESCRIPTIONS,  # noqa: F401
-                           CriterionResult, LifePrediction, Limits, Snapshot, margins)
+                           CriterionResult, LifePrediction, Limits, Snapshot, jam_margins, margins)
 
 
 # ---------------------------------------------------------------- set-up
@@ -134,10 +134,11 @@ class LifeRun:
         self.tol_s = case["life.tolerance_hours"] * SECONDS_PER_HOUR
         self.horizon_s = case["life.max_hours"] * SECONDS_PER_HOUR
         self.dt_prev = math.inf
-        # cases.screening: solve the structure only where a margin could trip (outputs need every step)
-        # (the jam scene's criteria are not screened: with it on, every step is solved)
-        self.screen = case["life.screening"] and not keep_fields and jam_model is None
+        # cases.screening: solve the structure only where a margin could trip (outputs need every step);
+        # with the jam scene both scenes are solved together, where a margin of either could trip
+        self.screen = case["life.screening"] and not keep_fields
         self.solves = dict.fromkeys(screening.REASONS, 0)
+        self.jam_solves = 0  # evaluations that solved the jam scene (not those where the lump passes the gap)
         self.ref: Snapshot | None = None  # the latest solved snapshot
         self.floor_m = getattr(model, "floor_m", 0.0)
         self.checkpoint: tuple | None = None  # where a rewind restarts (the latest step that began solved)
@@ -154,45 +155,56 @@ class LifeRun:
         self.solves[why] += 1
         for k, v in s.seconds.items():
             self.seconds[k] = self.seconds.get(k, 0.0) + v
-        js = jm = None
+        js = None
         if self.jam_model is not None:
             tj = time.perf_counter()
             js = self.jam_model.evaluate(self.radius_m, st.thickness_left_m, keep_fields=self.keep_fields)
             self.seconds["jam"] += time.perf_counter() - tj
-            allowable = self.limits.allowable_stress_pa
-            jm = {"jam_patch_stress": 1.0 - js.patch_stress_pa / allowable,
-                  "jam_weld_stress": 1.0 - js.weld_stress_pa / allowable}
-        out = self._snapshot(st, s, kind, jam=js, jam_margins=jm)
+            self.jam_solves += js.patch is not None
+        out = self._snapshot(st, s, kind, jam=js)
         ref = self.ref
         if ref is not None and out.hours < ref.hours:  # a trip behind the latest solve: the bound runs forward only
             return out
-        if self.screen and ref is not None and not self.solves["bound violated"] and not screening.bound_holds(
-                ref.reference(), out.reference(), self.floor_m, self.radius_m):
+        if self.screen and ref is not None and not self.solves["bound violated"] and not self._bound_holds(ref, out):
             self.solves[why] -= 1  # counted as the violation (the counts add up to the evaluations)
             self.solves["bound violated"] += 1  # from here on every step is solved
             raise _BoundViolated  # back to the last solved step (a trip the bound hid is located again)
         self.ref = out
         return out
 
-    def _snapshot(self, st: ThicknessState, s: Structure, kind: str, solved: bool = True, jam=None,
-                  jam_margins: dict | None = None) -> Snapshot:
+    def _bound_holds(self, ref: Snapshot, out: Snapshot) -> bool:
+        """Whether the solve ``out`` respects the screening bounds from ``ref`` (both scenes)."""
+        if not screening.bound_holds(ref.reference(), out.reference(), self.floor_m, self.radius_m):
+            return False
+        return out.jam is None or screening.jam_bound_holds(ref.jam, ref.thickness_m, out.jam, out.thickness_m,
+                                                            self.jam_model.floor_m, self.radius_m)
+
+    def _snapshot(self, st: ThicknessState, s: Structure, kind: str, solved: bool = True, jam=None) -> Snapshot:
         t_left = st.thickness_left_m
         r_eff = st.effective_outer_radius_m
         m = margins(self.limits, self.limits.thickness_used(self.nominal_m, t_left), r_eff, self.outer_radius_m,
                     s.tip_deflection_m, s.weld_stress_pa, s.peak_away_from_weld_pa)
-        m.update(jam_margins or {})
+        if jam is not None:
+            m.update(jam_margins(self.limits, jam.patch_stress_pa, jam.weld_stress_pa))
         return Snapshot(hours=st.time_s / SECONDS_PER_HOUR, thickness_m=t_left, depth_m=st.depth_m.copy(),
                         hardfacing_left_m=st.hardfacing_left_m, min_thickness_m=float(t_left.min()),
                         effective_outer_radius_m=r_eff, structure=s, margins=m, kind=kind, jam=jam, solved=solved)
 
-    def carried(self, st: ThicknessState, kind: str = "step") -> Snapshot:
-        """The wear state ``st`` with the structure of the latest solve (``solved`` False)."""
-        return self._snapshot(st, self.ref.structure, kind, solved=False)
+    def carried(self, st: ThicknessState, kind: str = "step", jam=None) -> Snapshot:
+        """The wear state ``st`` with the structure (both scenes) of the latest solve (``solved`` False;
+        ``jam``: the jam scene's exact state instead, where the lump passes the gap)."""
+        return self._snapshot(st, self.ref.structure, kind, solved=False, jam=jam or self.ref.jam)
 
-    def bound_margins(self, st: ThicknessState) -> dict:
-        """Every margin of ``st`` with the structural demands at their bound from the latest solve."""
-        bounded = screening.bounds(self.ref.reference(), st.thickness_left_m, self.floor_m, self.radius_m)
-        return self._snapshot(st, replace(self.ref.structure, **bounded), "step").margins
+    def bound_margins(self, st: ThicknessState, patch=None) -> dict:
+        """Every margin of ``st`` with the structural demands at their bound from the latest solve
+        (the jam scene's with the lump's ``patch`` at ``st``, ``cases.jam.JamModel.prepare``)."""
+        ref = self.ref
+        bounded = screening.bounds(ref.reference(), st.thickness_left_m, self.floor_m, self.radius_m)
+        jam = None
+        if self.jam_model is not None:
+            jam = replace(ref.jam, patch=patch, **screening.jam_bounds(
+                ref.jam, ref.thickness_m, patch, st.thickness_left_m, self.jam_model.floor_m, self.radius_m))
+        return self._snapshot(st, replace(ref.structure, **bounded), "step", jam=jam).margins
 
     # -------------------------------------------------------- stepping
     def run(self, progress: "LifeProgress", on_step: Callable[[Snapshot], None] | None = None) -> str:
@@ -287,8 +299,10 @@ class LifeRun:
         if not self.screen or self.solves["bound violated"]:
             return self.evaluate(new_state, why="margin could trip" if self.screen else "every step")
         self.model.prepare(self.radius_m, new_state.thickness_left_m)  # the mesh still follows every step
-        if not screening.may_trip(self.bound_margins(new_state), [n for n in CRITERIA if n not in self.trips]):
-            return self.carried(new_state)
+        patch = None if self.jam_model is None else self.jam_model.prepare(self.radius_m, new_state.thickness_left_m)
+        if not screening.may_trip(self.bound_margins(new_state, patch), [n for n in self.active if n not in self.trips]):
+            passing = self.jam_model is not None and patch is None  # no load: the jam scene's zeros are exact
+            return self.carried(new_state, jam=self.jam_model.passing() if passing else None)
         if not self.snap.solved:  # bracket a possible trip with solved margins at both ends
             self.snap = self.history[-1] = self.evaluate(self.state, self.snap.kind, "margin could trip")
         return self.evaluate(new_state, why="margin could trip")
@@ -319,6 +333,8 @@ class LifeRun:
         if name in screening.GEOMETRIC:
             root = t_b if b.margins[name] == 0.0 else screening.bisect(trials.geometric_margin, t_a, t_b,
                                                                        self.tol_s * screening.GEOMETRIC_XTOL)
+            if root == t_b and b.solved:  # the step's end, solved already: that solve confirms the trip
+                return root, replace(b, kind=trials.kind)
             return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation")
         from scipy.optimize import brentq  # deferred: scipy.optimize costs ~0.15 s of every start
 
@@ -351,7 +367,9 @@ class LifeRun:
                               jam=None if jam is None else {
                                   "model": jam.choice.label, "dofs": history[0].jam.dofs,
                                   **jam.setup.summary(case["flight.outer_radius_m"])},
-                              solves={k: v for k, v in self.solves.items() if v})
+                              solves={k: v for k, v in self.solves.items() if v},
+                              scene_solves={"operating": self.evaluations, **({} if jam is None else
+                                                                                 {"jam": self.jam_solves})})
 
 
 class _BoundViolated(Exception):
@@ -379,7 +397,7 @@ def _step_bound(case: Case, limits: Limits, fastest_rate: float, history: list, 
     steps = [s for s in history if s.kind in ("step", "start")]
     solved = [s for s in steps if s.solved]  # a structural margin's trend: from solves, not from its bound
     for name in steps[-1].margins:  # every criterion of the active scenes
-        pair = solved if name in screening.DEMANDS else steps
+        pair = solved if name in screening.DEMANDS or name in screening.JAM_DEMANDS else steps
         if name in trips or len(pair) < 2:
             continue
         a, b = pair[-2], pair[-1]

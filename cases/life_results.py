@@ -138,6 +138,7 @@ class LifePrediction:
     nominal_profile_m: np.ndarray | None = None  # the new flight's thickness on radius_m
     jam: dict | None = None           # the jam scene's set-up and model (None: scene off)
     solves: dict = field(default_factory=dict)  # why each structural evaluation ran (cases.screening)
+    scene_solves: dict = field(default_factory=dict)  # solves per scene ("jam": not counting a lump passing the gap)
 
     def failure_index(self) -> int:
         """Index in ``history`` of the governing trip (the last entry if nothing tripped)."""
@@ -174,6 +175,7 @@ class LifePrediction:
             "wear_steps": sum(1 for s in self.history if s.kind == "step"),
             "structural_evaluations": self.evaluations,
             "structural_solves": dict(self.solves),
+            "scene_solves": dict(self.scene_solves),
             "seconds": dict(self.seconds),
         }
 
@@ -200,6 +202,12 @@ class LifePrediction:
         for k, v in self.seconds.items():
             out[f"seconds.{k}"] = v
         return out
+
+
+def jam_margins(limits: Limits, patch_stress_pa: float, weld_stress_pa: float) -> dict:
+    """The jam scene's margins (``JAM_CRITERIA``), 1 - demand / allowable."""
+    return {"jam_patch_stress": 1.0 - patch_stress_pa / limits.allowable_stress_pa,
+            "jam_weld_stress": 1.0 - weld_stress_pa / limits.allowable_stress_pa}
 
 
 def margins(limits: Limits, thickness_used: float, effective_outer_radius_m: float, outer_radius_m: float,

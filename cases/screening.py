@@ -27,6 +27,27 @@ deflection) change only because the flight gets thinner. The bound used here:
 - **monotone in time**: wear only removes material, so within a step every radius only
   thins and ``rho`` at the step's end bounds every state inside the step.
 
+- **jam** (``cases.jam``, with ``jam.enabled``; both scenes are solved together, where a margin of
+  either could trip). The lump's patch at a state is geometric (the worn edge, the overhang
+  w = d - gap, ``JamModel.prepare`` without a solve), its load the circumferential force
+  T_lim / r_c. From the solved jam state (patch P_ref, weld W_ref; patch radius r_c,ref, width
+  w_ref), :func:`jam_bounds`:
+
+      P <= P_ref rho_band^-2 (r_c,ref / r_c) (w_ref / w)       W <= W_ref rho_root^-2 (r_c,ref / r_c) rho_path^-1
+
+  with rho_band the thinning ratio over the radial band of both patches (the plate under the
+  lump bends ~ t^-2), rho_root over r - r_i <= 2 t_root (the weld's section), rho_path over the
+  flight between the shaft and the patch (the load's path, which only redistributes the load
+  among the weld stations). The force ratio is statics (T_lim / r_c grows as the edge recedes
+  and r_c falls; the lump's moment about the axis is T_lim whatever r_c); the narrowing
+  w_ref / w (the same force on a narrower band: a bending moment per unit width ~ 1 / w) and
+  the path's exponent 1 are assumptions, NOT in the paper and not derived: over every pair of
+  solved states of the full loops on lx200 (both kinematics) the stress under the patch grew at
+  most as rho_band^-1.3 and the weld stress as rho_path^-0.33 beyond rho_root^-2. Where the
+  lump passes the gap (w <= 0) the jam loads nothing: both demands are exactly 0 (no solve).
+  The gap only grows, so a lump that passed never wedges again. The check and the rewind below
+  cover these bounds too.
+
 So from the last solved state (demand D_ref at profile t_ref), every demand of a later state
 is at most D_ref rho^-n, and a criterion whose margin stays positive under that bound
 cannot trip before that state. The loop solves the structure only
@@ -59,6 +80,21 @@ TRIP_MARGIN = 0.0
 #: Structural criteria and the snapshot field of their demand.
 DEMANDS = {"weld_stress": "weld_stress_pa", "peak_stress": "peak_away_from_weld_pa",
            "tip_deflection": "tip_deflection_m"}
+#: Criteria of the jam scene (``cases.jam``) and the ``JamStructure`` field of their demand.
+JAM_DEMANDS = {"jam_patch_stress": "patch_stress_pa", "jam_weld_stress": "weld_stress_pa"}
+#: Power of the thinning ratio in the jam stresses' bounds (bending ~ t^-2): under the patch, of the
+#: ratio over the patch's radial band; at the weld, over the root band (module docstring, "jam").
+JAM_EXPONENTS = {"patch_stress_pa": 2.0, "weld_stress_pa": 2.0}
+#: The root band of the jam weld's bound: r - r_i <= this many root thicknesses (of the reference).
+ROOT_BAND = 2.0
+#: Power of the thinning ratio over the flight between the root and the patch (the lump's load path)
+#: in the jam weld's bound: that flight only redistributes the load among the weld stations
+#: (assumption, NOT in the paper; measured over every pair of solved states of the full loops on
+#: lx200, both kinematics, the weld stress grew at most as this ratio^-0.33 beyond the root's ratio^-2).
+REDISTRIBUTION_EXPONENT = 1.0
+#: Power of the patch's narrowing w_ref / w in the bound of the stress under it (assumption, NOT in
+#: the paper: the same force on a narrower band, a bending moment per unit width ~ 1 / w).
+NARROWING_EXPONENT = 1.0
 #: Criteria that depend on the wear state alone (their trips need no structural solve).
 GEOMETRIC = ("thickness", "edge_recession")
 #: Snapshot fields of one structural evaluation (all bounded alike between solves).
@@ -129,8 +165,8 @@ def bounds(ref: dict, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray) -> 
 
 
 def may_trip(bound_margins: dict, open_criteria) -> bool:
-    """True when an open structural criterion's bounded margin reaches :data:`TRIP_MARGIN`."""
-    return any(bound_margins[n] <= TRIP_MARGIN for n in DEMANDS if n in open_criteria)
+    """True when an open structural criterion's bounded margin (either scene's) reaches :data:`TRIP_MARGIN`."""
+    return any(bound_margins[n] <= TRIP_MARGIN for n in (*DEMANDS, *JAM_DEMANDS) if n in open_criteria)
 
 
 def bound_holds(ref: dict, solved: dict, floor_m: float, radius_m: np.ndarray) -> bool:
@@ -142,6 +178,52 @@ def bound_holds(ref: dict, solved: dict, floor_m: float, radius_m: np.ndarray) -
         if math.isfinite(b) and math.isfinite(s) and s > b * (1.0 + CHECK_SLACK) + 1e-300:
             return False
     return True
+
+
+def _band_ratio(t_ref_m: np.ndarray, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray, lo_m: float,
+                hi_m: float) -> float:
+    """:func:`thinning_ratio` over the radii of [lo_m, hi_m] (and the wear-grid point either side:
+    the profile is linear between them)."""
+    r = np.asarray(radius_m)
+    i = max(int(np.searchsorted(r, lo_m, side="right")) - 1, 0)
+    j = min(int(np.searchsorted(r, hi_m, side="left")) + 1, r.size)
+    below = np.flatnonzero(t_m < floor_m) if floor_m > 0.0 else np.flatnonzero(t_m <= 0.0)
+    j = min(j, int(below[0])) if below.size else j  # inside the mesh's receding edge
+    if j <= i:
+        return 0.0
+    return thinning_ratio(np.asarray(t_ref_m)[i:j], np.asarray(t_m)[i:j], floor_m)
+
+
+def jam_bounds(ref, t_ref_m: np.ndarray, patch, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray) -> dict:
+    """Upper bounds of the jam scene's demands (:data:`JAM_DEMANDS`' fields) at the profile ``t_m``
+    with the lump's ``patch`` there (``cases.jam.JamModel.prepare``: None when it passes), from the
+    solved jam state ``ref`` (a ``cases.jam.JamStructure``) at ``t_ref_m`` (module docstring, "jam")."""
+    if patch is None:  # the lump passes the gap: no load, nothing to bound
+        return dict.fromkeys(JAM_DEMANDS.values(), 0.0)
+    p0 = ref.patch
+    if p0 is None:  # passed at the reference and wedged again: the gap only grows, so never; solve
+        return dict.fromkeys(JAM_DEMANDS.values(), math.inf)
+    force = max(1.0, p0.centre_radius_m / patch.centre_radius_m)  # T_lim / r_c: grows as the edge recedes
+    narrowing = max(1.0, (p0.outer_radius_m - p0.inner_radius_m) / (patch.outer_radius_m - patch.inner_radius_m))
+    rho_band = _band_ratio(t_ref_m, t_m, floor_m, radius_m, min(p0.inner_radius_m, patch.inner_radius_m),
+                           max(p0.outer_radius_m, patch.outer_radius_m))
+    r = np.asarray(radius_m)
+    rho_root = _band_ratio(t_ref_m, t_m, floor_m, r, r[0], r[0] + ROOT_BAND * float(t_ref_m[0]))
+    rho = _band_ratio(t_ref_m, t_m, floor_m, r, r[0], min(p0.inner_radius_m, patch.inner_radius_m))
+    if min(rho_band, rho_root, rho) <= 0.0:
+        return dict.fromkeys(JAM_DEMANDS.values(), math.inf)
+    return {"patch_stress_pa": ref.patch_stress_pa * rho_band ** -JAM_EXPONENTS["patch_stress_pa"] * force
+            * narrowing ** NARROWING_EXPONENT,
+            "weld_stress_pa": ref.weld_stress_pa * rho_root ** -JAM_EXPONENTS["weld_stress_pa"] * force
+            * rho ** -REDISTRIBUTION_EXPONENT}
+
+
+def jam_bound_holds(ref, t_ref_m: np.ndarray, solved, t_m: np.ndarray, floor_m: float,
+                    radius_m: np.ndarray) -> bool:
+    """Whether the solved jam state ``solved`` at ``t_m`` respects :func:`jam_bounds` from ``ref``."""
+    bound = jam_bounds(ref, t_ref_m, solved.patch, t_m, floor_m, radius_m)
+    return all(getattr(solved, f) <= bound[f] * (1.0 + CHECK_SLACK) + 1e-300 for f in JAM_DEMANDS.values()
+               if math.isfinite(bound[f]))
 
 
 def bisect(f, a: float, b: float, xtol: float) -> float:

@@ -31,6 +31,9 @@ from .solvers import solve_spd
 from .weld import WeldStress, linearised
 
 ENDS = ("helical", "translation", "open")
+#: What :func:`solve` recovers: every stress field ("all"), or only the displacement, the tip, the
+#: weld's linearised stress and the resultants ("weld"; the stress fields and peaks are then None / NaN).
+RECOVER = ("all", "weld")
 REQUIRED_BOUNDARIES = ("carrying", "shaft", "outer")
 
 
@@ -213,14 +216,16 @@ def load_vector(flight_mesh: FlightMeshLike, basis, spec: ElementSpec, material:
 
 
 def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: str = "helical",
-          element: str = "HexS2", solver: str = "auto") -> StressResult:
+          element: str = "HexS2", solver: str = "auto", recover: str = "all") -> StressResult:
     """Solve linear elasticity on ``flight_mesh`` clamped at ``shaft``, ``outer`` free.
 
     ``ends``: 'helical' (periodic sector or turn: u_end = R(extent) u_start), 'translation'
     (the same on whole turns, where R = I) or 'open'. ``element``: 'HexS2' (default),
-    'Hex2', 'TetP2'. Returns a :class:`StressResult`; ``seconds`` splits assembly, solve
-    and recovery (``topology`` is the part cached across morphed meshes).
+    'Hex2', 'TetP2'. ``recover``: :data:`RECOVER`. Returns a :class:`StressResult`; ``seconds``
+    splits assembly, solve and recovery (``topology`` is the part cached across morphed meshes).
     """
+    if recover not in RECOVER:
+        raise out_of_range("recover", recover, "one of " + ", ".join(repr(r) for r in RECOVER))
     sec = {}
     t0 = time.perf_counter()
     spec = element_spec(element)
@@ -250,7 +255,7 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
     t4 = time.perf_counter()
     sec["solve"] = t4 - t3
 
-    res = _recover(flight_mesh, basis, topo, material, k, f, u, fe_body, fe_face, fb)
+    res = _recover(flight_mesh, basis, topo, material, k, f, u, fe_body, fe_face, fb, recover == "all")
     t5 = time.perf_counter()
     sec["recovery"] = t5 - t4
     sec["total"] = t5 - t0
@@ -259,30 +264,41 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
 
 
 def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Material, k, f, u, fe_body, fe_face,
-             fb) -> dict:
-    """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants."""
+             fb, fields: bool = True) -> dict:
+    """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants (without
+    ``fields``: no stress field, peak or corner value, :data:`RECOVER` "weld")."""
     uu = u.reshape(-1, 3)
-    st = stresses(flight_mesh.mesh, basis, uu, material)
     tip = uu[topo.outer]
     i_tip = int(np.argmax(np.linalg.norm(tip, axis=1)))
     weld, t_root = weld_stress(flight_mesh, basis, topo, material, u, fe_body, fe_face, fb)
-    corner_peak, peak_away, by_offset = peaks(flight_mesh, basis, topo, st, t_root)
     r_sh = (k @ u - f).reshape(-1, 3)[topo.shaft]
     x_sh = basis.doflocs[:, topo.shaft].T
-    return dict(
+    out = dict(
         tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
         tip_axial_deflection_m=float(tip[int(np.argmax(np.abs(tip[:, 2]))), 2]),
         weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
-        weld_bending_pa=weld.bending_pa, weld_corner_peak_pa=corner_peak,
-        max_von_mises_pa=float(max(st.von_mises_qp.max(), st.von_mises_vertex.max())),
-        max_principal_pa=float(max(st.max_principal_qp.max(), st.max_principal_vertex.max())),
-        peak_away_from_weld_pa=peak_away, away_offset_m=2.0 * t_root, peak_by_offset=by_offset,
-        displacement_m=uu[:flight_mesh.mesh.nvertices].copy(), nodal_von_mises_pa=st.nodal_von_mises,
-        nodal_max_principal_pa=st.nodal_max_principal, von_mises_qp_pa=st.von_mises_qp,
-        max_principal_qp_pa=st.max_principal_qp, weld=weld,
+        weld_bending_pa=weld.bending_pa, away_offset_m=2.0 * t_root,
+        displacement_m=uu[:flight_mesh.mesh.nvertices].copy(), weld=weld,
         applied_load_n=f.reshape(-1, 3).sum(axis=0), reaction_n=r_sh.sum(axis=0),
         applied_moment_nm=np.cross(basis.doflocs.T, f.reshape(-1, 3)).sum(axis=0),
         reaction_moment_nm=np.cross(x_sh, r_sh).sum(axis=0))
+    if not fields:
+        return {**out, **dict.fromkeys(FIELD_VALUES, math.nan), **dict.fromkeys(FIELD_ARRAYS)}
+    st = stresses(flight_mesh.mesh, basis, uu, material)
+    corner_peak, peak_away, by_offset = peaks(flight_mesh, basis, topo, st, t_root)
+    return dict(
+        out, weld_corner_peak_pa=corner_peak,
+        max_von_mises_pa=float(max(st.von_mises_qp.max(), st.von_mises_vertex.max())),
+        max_principal_pa=float(max(st.max_principal_qp.max(), st.max_principal_vertex.max())),
+        peak_away_from_weld_pa=peak_away, peak_by_offset=by_offset, nodal_von_mises_pa=st.nodal_von_mises,
+        nodal_max_principal_pa=st.nodal_max_principal, von_mises_qp_pa=st.von_mises_qp,
+        max_principal_qp_pa=st.max_principal_qp)
+
+
+#: The StressResult values and arrays of the stress fields (NaN / None with ``recover="weld"``).
+FIELD_VALUES = ("weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa", "peak_away_from_weld_pa")
+FIELD_ARRAYS = ("peak_by_offset", "nodal_von_mises_pa", "nodal_max_principal_pa", "von_mises_qp_pa",
+                "max_principal_qp_pa")
 
 
 @dataclass(frozen=True)
