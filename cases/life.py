@@ -294,8 +294,8 @@ class LifeRun:
 
     def next_snapshot(self, new_state: ThicknessState) -> Snapshot:
         """The snapshot at the end of a step: solved where a structural margin could trip in the
-        step (then the step's start is solved too, so a trip is bracketed by solves), else the
-        wear state with the latest solve's structure (cases.screening)."""
+        step (and where one does, the step's start too, so a trip is bracketed by solves), else
+        the wear state with the latest solve's structure (cases.screening)."""
         if not self.screen or self.solves["bound violated"]:
             return self.evaluate(new_state, why="margin could trip" if self.screen else "every step")
         self.model.prepare(self.radius_m, new_state.thickness_left_m)  # the mesh still follows every step
@@ -303,9 +303,13 @@ class LifeRun:
         if not screening.may_trip(self.bound_margins(new_state, patch), [n for n in self.active if n not in self.trips]):
             passing = self.jam_model is not None and patch is None  # no load: the jam scene's zeros are exact
             return self.carried(new_state, jam=self.jam_model.passing() if passing else None)
-        if not self.snap.solved:  # bracket a possible trip with solved margins at both ends
+        end = self.evaluate(new_state, why="margin could trip")
+        if not self.snap.solved and any(end.margins[n] <= 0.0 for n in self.active
+                                        if n not in self.trips and n not in screening.GEOMETRIC):
+            # a structural trip in the step: its start solved too, so the root finding starts from
+            # solved margins at both ends (as the full loop's); no trip, no solve there
             self.snap = self.history[-1] = self.evaluate(self.state, self.snap.kind, "margin could trip")
-        return self.evaluate(new_state, why="margin could trip")
+        return end
 
     # -------------------------------------------------------- trip finding
     def locate_trips(self, new: Snapshot) -> list[Snapshot]:

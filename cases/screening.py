@@ -54,8 +54,8 @@ cannot trip before that state. The loop solves the structure only
 
 - at the start, at every trip it locates (a confirmation), and at the end;
 - at a step whose bounded margin of some open structural criterion reaches
-  :data:`TRIP_MARGIN` (the margin could trip within the step), and then at both ends of
-  the step, so that a trip is bracketed by solved margins;
+  :data:`TRIP_MARGIN` (the margin could trip within the step): its end, and where a structural
+  margin did trip there, its start too, so that a trip is bracketed by solved margins;
 - during the root finding of a structural trip.
 
 Every solve checks the bound against the demand it finds (:func:`bound_holds`); a
