@@ -19,6 +19,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .blocks import upper_blocks, upper_triangle
+from .cache import array_key
 from .errors import FemError, out_of_range
 
 #: Memory of a direct solve per unknown, measured (``bench/bench_ccx.py``, docs/benchmarks.md
@@ -212,15 +213,65 @@ def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     ja = (ku.indices + 1).astype(np.int32)
     b = np.ascontiguousarray(f, dtype=float)
     x = np.zeros_like(b)
-    pt = np.zeros(64, dtype=np.int64)
-    iparm = np.zeros(64, dtype=np.int32)
-    for i, v in BLOCK_IPARM.items():
-        iparm[i - 1] = v
-    err = _pardiso_call(lib, pt, 13, nbr, data, ia, ja, iparm, b, x)
-    _pardiso_call(lib, pt, -1, nbr, data, ia, ja, iparm, b, x)  # bounded memory: keep no factorisation
+    if k.shape[0] <= KEEP_ANALYSIS_DOFS:
+        err = KEPT.solve(lib, (nbr, array_key(ia), array_key(ja)), data, ia, ja, b, x)
+    else:
+        pt, iparm = np.zeros(64, dtype=np.int64), _block_iparm()
+        err = _pardiso_call(lib, pt, 13, nbr, data, ia, ja, iparm, b, x)
+        _pardiso_call(lib, pt, -1, nbr, data, ia, ja, iparm, b, x)  # bounded memory: keep no factorisation
     if err != 0:
         raise _ill_conditioned(k.shape[0], f"not computed (PARDISO error code {err})")
     return x
+
+
+def _block_iparm() -> np.ndarray:
+    iparm = np.zeros(64, dtype=np.int32)
+    for i, v in BLOCK_IPARM.items():
+        iparm[i - 1] = v
+    return iparm
+
+
+#: Up to this many unknowns PARDISO's analysis of a block pattern (METIS ordering and symbolic
+#: factorisation, phase 11) is kept for the next solve of the same pattern, which then runs the
+#: numerical factorisation and solve only (phase 23) and releases the factor (phase 0). The
+#: repeated solves are morphed meshes of one topology: the life loop's jam scene (10,752 DOFs),
+#: 0.055 s -> 0.022 s of PARDISO per solve, measured side by side (one process, 2026-12-16), the
+#: result equal to 1e-15. Above it every solve keeps nothing (memory bounded).
+KEEP_ANALYSIS_DOFS = 20_000
+
+
+class KeptAnalysis:
+    """The one kept PARDISO analysis (:data:`KEEP_ANALYSIS_DOFS`): its pattern's key and MKL handle."""
+
+    def __init__(self):
+        self.key, self.pt, self.iparm, self.args = None, None, None, None
+
+    def release(self, lib) -> None:
+        """Free all of PARDISO's memory for the kept pattern (phase -1)."""
+        if self.key is not None:
+            _pardiso_call(lib, self.pt, -1, *self.args)
+        self.key = self.pt = self.iparm = self.args = None
+
+    def solve(self, lib, key, data, ia, ja, b, x) -> int:
+        """Solve with the analysis of ``key`` (made first when another pattern is kept); the error code."""
+        n = ia.size - 1
+        if key != self.key:
+            self.release(lib)
+            self.pt, self.iparm = np.zeros(64, dtype=np.int64), _block_iparm()
+            err = _pardiso_call(lib, self.pt, 11, n, data, ia, ja, self.iparm, b, x)
+            # the arrays phase -1 is called with later (it reads none of their values)
+            self.key, self.args = key, (n, data, ia.copy(), ja.copy(), self.iparm, b, x)
+            if err != 0:
+                self.release(lib)
+                return err
+        err = _pardiso_call(lib, self.pt, 23, n, data, ia, ja, self.iparm, b, x)
+        _pardiso_call(lib, self.pt, 0, n, data, ia, ja, self.iparm, b, x)  # release the factor, keep the analysis
+        if err != 0:
+            self.release(lib)
+        return err
+
+
+KEPT = KeptAnalysis()
 
 
 def _pardiso_call(lib, pt, phase: int, n: int, data, ia, ja, iparm, b, x) -> int:

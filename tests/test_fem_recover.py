@@ -1,12 +1,16 @@
 """Work a solve need not do: the stress fields a caller does not read (``fem.solve(recover="weld")``)
-must leave the very numbers of the full recovery."""
+and, for repeated solves of one pattern, PARDISO's analysis. Both must leave the very numbers of
+the full path."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 import fem
+from fem import solvers
 from cases import adapters, load_case
 from cases.jam import JamChoice, JamModel
 
@@ -30,3 +34,44 @@ def test_recover_weld_gives_the_full_recovery_s_weld_tip_and_displacement():
     assert weld.von_mises_qp_pa is None and np.isnan(weld.max_von_mises_pa)
     with pytest.raises(fem.FemError, match="recover"):
         fem.solve(model.flight_mesh, model.material, loads, ends="open", recover="stresses")
+
+
+def _spd_blocks(m: int, seed: int) -> sp.bsr_matrix:
+    """A sparse SPD matrix on 3x3 blocks of one pattern (a block tridiagonal band plus a random
+    symmetric band three blocks off), values varied by ``seed``: diagonally dominant."""
+    rng = np.random.default_rng(seed)
+    n = 3 * m
+    off = sp.diags([rng.uniform(0.1, 1.0, n - 9)], [9], shape=(n, n))
+    lap = sp.diags([-np.ones(n - 3), -np.ones(n - 3)], [-3, 3], shape=(n, n))
+    a = lap + off + off.T + sp.diags(rng.uniform(0.0, 0.5, n - 1), 1, shape=(n, n))
+    a = a + a.T
+    a = a + sp.diags(np.abs(a).sum(axis=1).A1 + 1.0 + seed)
+    k = sp.bsr_matrix(a, blocksize=(3, 3))
+    k.sort_indices()
+    return k
+
+
+def test_a_kept_pardiso_analysis_solves_new_values_of_the_pattern_as_a_fresh_solve(monkeypatch):
+    """Work a repeated solve need not redo: PARDISO's analysis of a block pattern is kept
+    (``fem.solvers.KEEP_ANALYSIS_DOFS``). Three matrices of one pattern through it each equal scipy's
+    SuperLU to round-off and the solve that keeps nothing; another pattern replaces the kept one."""
+    pytest.importorskip("pypardiso")
+    m = 1000
+    f = np.linspace(1.0, 2.0, 3 * m)
+    keys = set()
+    for seed in range(3):
+        k = _spd_blocks(m, seed)
+        assert solvers._blocked(k)
+        u = solvers.solve_spd(k, f, "pardiso")[0]
+        keys.add(solvers.KEPT.key)
+        ref = spla.spsolve(sp.csc_matrix(k), f)
+        assert np.abs(u - ref).max() <= 1e-12 * np.abs(ref).max()
+        with monkeypatch.context() as mp:
+            mp.setattr(solvers, "KEEP_ANALYSIS_DOFS", 0)
+            fresh = solvers.solve_spd(k, f, "pardiso")[0]
+        assert np.abs(u - fresh).max() <= 1e-13 * np.abs(ref).max()
+    assert len(keys) == 1 and None not in keys
+    k2 = _spd_blocks(m + 1, 0)
+    u2 = solvers.solve_spd(k2, np.ones(3 * m + 3), "pardiso")[0]
+    assert np.abs(k2 @ u2 - 1.0).max() <= 1e-10
+    assert solvers.KEPT.key not in keys
