@@ -28,14 +28,18 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from skfem import Basis, MeshHex
+from skfem import MeshHex
 
+from .cache import LruCache, array_key
+from .cells import Numbering, cell_values
 from .elements import element_spec
 from .errors import FemError
 from .material import Material
 from .recovery import cauchy_stress, displacement_gradient, von_mises
 
 _GX, _GW = np.polynomial.legendre.leggauss(4)
+#: skfem's DOF numbering (as ``fem.solve``'s) per mesh topology and element.
+_NUMBERINGS: LruCache = LruCache(4)
 _ZETA = 0.5 * (_GX + 1.0)
 _WZ = 0.5 * _GW
 
@@ -140,11 +144,15 @@ def _linearise(flight_mesh, result, material: Material, element: str, el: np.nda
         empty = np.empty(0)
         return ColumnStress(empty, empty, empty, empty, empty, empty, np.empty((2, 0), int), el)
     pts = np.vstack([np.full(_ZETA.size, xi_eta[0]), np.full(_ZETA.size, xi_eta[1]), _ZETA])
-    basis = Basis(mesh, spec.make(), quadrature=(pts, _WZ), elements=el.ravel())
-    x = np.asarray(basis.global_coordinates())             # (3, n_l n_c, nq)
-    grads = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)]).transpose(2, 3, 0, 1)
+    elem = spec.make()
+    num = _NUMBERINGS.get((array_key(mesh.t), spec.name), lambda: Numbering(mesh, elem))
+    cells = el.ravel()
+    # the line's points on every element (one vectorised pass; the reference data cached per topology)
+    cv = cell_values(mesh, elem, num.element_dofs, num.N, quadrature=(pts, _WZ))
+    x = np.einsum("ike,kq->ieq", mesh.p[:, mesh.t[:, cells]], cv.ref.geo_n)  # (3, n_l n_c, nq)
+    grads = cv.grads[:, :, cells, :].transpose(2, 3, 0, 1)
     uu = result.dof_displacement_m.reshape(-1, 3)
-    sig = cauchy_stress(displacement_gradient(grads, uu[basis.element_dofs.T]),
+    sig = cauchy_stress(displacement_gradient(grads, uu[num.element_dofs[:, cells].T]),
                         material.lame_lambda_pa, material.shear_modulus_pa)  # (n_l n_c, nq, 3, 3)
     z = x[2].reshape(n_l, n_c, -1)
     z_bot, z_top = _layer_ends(mesh, el, xi_eta)
@@ -165,12 +173,14 @@ def _linearise(flight_mesh, result, material: Material, element: str, el: np.nda
 
 
 def _layer_ends(mesh, el, xi_eta=(0.5, 0.5)):
-    """Axial z of the line at (xi, eta) at the bottom and top of every element (n_l, n_c)."""
-    from skfem import Basis as _B, ElementHex1  # noqa: N814
+    """Axial z of the line at (xi, eta) at the bottom and top of every element (n_l, n_c): the
+    mesh's trilinear map at reference zeta = 0 and 1."""
+    from skfem import ElementHex1
 
     ends = np.array([[xi_eta[0]] * 2, [xi_eta[1]] * 2, [0.0, 1.0]])
-    b = _B(mesh, ElementHex1(), quadrature=(ends, np.ones(2)), elements=el.ravel())
-    z = np.asarray(b.global_coordinates())[2].reshape(el.shape[0], el.shape[1], 2)
+    vel = ElementHex1()
+    n = np.stack([vel.lbasis(ends, k)[0] for k in range(mesh.t.shape[0])])  # (8, 2)
+    z = np.einsum("ke,kq->eq", mesh.p[2, mesh.t[:, el.ravel()]], n).reshape(el.shape[0], el.shape[1], 2)
     return z.min(axis=2), z.max(axis=2)  # the reference zeta may point down (skfem's vertex order)
 
 
