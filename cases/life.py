@@ -340,11 +340,10 @@ class LifeRun:
             if root == t_b and b.solved:  # the step's end, solved already: that solve confirms the trip
                 return root, replace(b, kind=trials.kind)
             return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation")
-        from scipy.optimize import brentq  # deferred: scipy.optimize costs ~0.15 s of every start
-
         # Brent's method needs f(a) > 0 >= f(b): the two step snapshots give both ends for free
-        root = t_b if b.margins[name] == 0.0 else brentq(trials.margin, t_a, t_b, xtol=self.tol_s,
-                                                         rtol=4 * np.finfo(float).eps)
+        # (cases.screening.brent: scipy.optimize.brentq's iteration without its ~0.2 s import)
+        root = t_b if b.margins[name] == 0.0 else screening.brent(trials.margin, t_a, t_b, self.tol_s,
+                                                                  4 * np.finfo(float).eps)
         snap = trials.snapshot(root)
         return root, snap if snap.kind == trials.kind else replace(snap, kind=trials.kind)
 

@@ -236,3 +236,49 @@ def bisect(f, a: float, b: float, xtol: float) -> float:
         else:
             b = m
     return b
+
+
+def brent(f, a: float, b: float, xtol: float, rtol: float, max_iter: int = 100) -> float:
+    """Root of ``f`` in [a, b] (f(a) and f(b) of opposite signs) by Brent's method (R. P. Brent,
+    Algorithms for Minimization without Derivatives, 1973, ch. 4: inverse quadratic / secant steps
+    kept inside the bracket, bisection otherwise), stopping when the bracket's half-width is below
+    (xtol + rtol |x|) / 2 -- the same iteration and stopping rule as ``scipy.optimize.brentq``, whose
+    import (~0.2 s with scipy.fft and scipy.special) a structural trip would otherwise cost every
+    start; equal to it on the tests' functions (tests/test_screening_jam.py)."""
+    x_pre, x_cur = a, b
+    f_pre, f_cur = f(x_pre), f(x_cur)
+    if f_pre * f_cur > 0.0:
+        raise ValueError(f"brent: f(a) = {f_pre!r} and f(b) = {f_cur!r}: allowed opposite signs")
+    if f_pre == 0.0:
+        return x_pre
+    if f_cur == 0.0:
+        return x_cur
+    x_blk = f_blk = s_pre = s_cur = 0.0
+    for _ in range(max_iter):
+        if f_pre != 0.0 and f_cur != 0.0 and math.copysign(1.0, f_pre) != math.copysign(1.0, f_cur):
+            x_blk, f_blk = x_pre, f_pre  # the bracket's other end
+            s_pre = s_cur = x_cur - x_pre
+        if abs(f_blk) < abs(f_cur):  # x_cur the best estimate so far
+            x_pre, x_cur, x_blk = x_cur, x_blk, x_cur
+            f_pre, f_cur, f_blk = f_cur, f_blk, f_cur
+        delta = 0.5 * (xtol + rtol * abs(x_cur))
+        s_bis = 0.5 * (x_blk - x_cur)
+        if f_cur == 0.0 or abs(s_bis) < delta:
+            return x_cur
+        if abs(s_pre) > delta and abs(f_cur) < abs(f_pre):
+            if x_pre == x_blk:  # secant
+                s_try = -f_cur * (x_cur - x_pre) / (f_cur - f_pre)
+            else:  # inverse quadratic interpolation
+                d_pre = (f_pre - f_cur) / (x_pre - x_cur)
+                d_blk = (f_blk - f_cur) / (x_blk - x_cur)
+                s_try = -f_cur * (f_blk * d_blk - f_pre * d_pre) / (d_blk * d_pre * (f_blk - f_pre))
+            if 2.0 * abs(s_try) < min(abs(s_pre), 3.0 * abs(s_bis) - delta):  # a short step: take it
+                s_pre, s_cur = s_cur, s_try
+            else:
+                s_pre = s_cur = s_bis
+        else:
+            s_pre = s_cur = s_bis
+        x_pre, f_pre = x_cur, f_cur
+        x_cur += s_cur if abs(s_cur) > delta else math.copysign(delta, s_bis)
+        f_cur = f(x_cur)
+    raise ValueError(f"brent: no convergence in {max_iter} iterations on [{a!r}, {b!r}]")

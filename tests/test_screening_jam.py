@@ -113,3 +113,24 @@ def test_jam_bound_factors_on_a_uniform_thinning():
     force = p0.centre_radius_m / p1.centre_radius_m
     assert b["patch_stress_pa"] == pytest.approx(100e6 * force * 11.0 / 5.0, rel=1e-12)
     assert b["weld_stress_pa"] == pytest.approx(50e6 * force, rel=1e-12)
+
+
+@pytest.mark.parametrize("f, a, b, xtol", [
+    (lambda x: 1.0 - x ** 3 / 8.0, 0.0, 5.0, 1e-9),
+    (lambda x: np.cos(x) - x, 0.0, 2.0, 1e-12),
+    (lambda x: np.exp(-x / 1000.0) - 0.2, 10.0, 9000.0, 180.0),   # a margin in seconds, tolerance 0.05 h
+    (lambda x: 1.0 - 1e-4 * x if x < 5000.0 else -1.0, 0.0, 6000.0, 180.0),  # a jump (a lump that passes)
+    (lambda x: (x - 1234.5) ** 3, 0.0, 5000.0, 1e-6),              # a triple root: slow interpolation
+])
+def test_brent_takes_scipy_brentq_s_very_steps(f, a, b, xtol):
+    """cases.screening.brent (the life loop's structural trips, without scipy.optimize's import)
+    evaluates f at the very points scipy.optimize.brentq does and returns its root."""
+    from scipy.optimize import brentq
+
+    rtol = 4 * np.finfo(float).eps
+    seen = {"scipy": [], "own": []}
+    ref = brentq(lambda x: seen["scipy"].append(x) or f(x), a, b, xtol=xtol, rtol=rtol)
+    own = screening.brent(lambda x: seen["own"].append(x) or f(x), a, b, xtol, rtol)
+    assert own == ref and seen["own"] == seen["scipy"]
+    with pytest.raises(ValueError, match="opposite signs"):
+        screening.brent(f, a, a + 1e-3 * (b - a), xtol, rtol)
