@@ -342,7 +342,7 @@ class LifeRun:
             return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation")
         # Brent's method needs f(a) > 0 >= f(b): the two step snapshots give both ends for free
         # (cases.screening.brent: scipy.optimize.brentq's iteration without its ~0.2 s import)
-        root = t_b if b.margins[name] == 0.0 else screening.brent(trials.margin, t_a, t_b, self.tol_s,
+        root = t_b if b.margins[name] == 0.0 else screening.brent(trials.linearised, t_a, t_b, self.tol_s,
                                                                   4 * np.finfo(float).eps)
         snap = trials.snapshot(root)
         return root, snap if snap.kind == trials.kind else replace(snap, kind=trials.kind)
@@ -433,6 +433,12 @@ class _Trials:
 
     def margin(self, t_s: float) -> float:
         return self.snapshot(t_s).margins[self.name]
+
+    def linearised(self, t_s: float) -> float:
+        """The margin as (capacity / demand)^(1/n) - 1 (n the demand's thickness exponent,
+        ``cases.screening.ROOT_EXPONENTS``): the same sign and root, and nearly linear in the
+        thickness, which wear makes linear in time, so Brent's first interpolations land close."""
+        return screening.linear_margin(self.name, self.margin(t_s))
 
 
 class LifeProgress:

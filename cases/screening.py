@@ -226,6 +226,22 @@ def jam_bound_holds(ref, t_ref_m: np.ndarray, solved, t_m: np.ndarray, floor_m: 
                if math.isfinite(bound[f]))
 
 
+#: Thickness exponent of a structural criterion's demand where it follows the local thickness
+#: (stress ~ t^-2, deflection ~ t^-3), for :func:`linear_margin`; the jam weld stress does not (it
+#: grows slowly with the thinning edge: docstring "jam"), its margin is used as it is.
+ROOT_EXPONENTS = {"weld_stress": 2.0, "peak_stress": 2.0, "tip_deflection": 3.0, "jam_patch_stress": 2.0}
+
+
+def linear_margin(name: str, margin: float) -> float:
+    """A margin m = 1 - demand / capacity as (capacity / demand)^(1/n) - 1 (n:
+    :data:`ROOT_EXPONENTS`): positive, zero and negative with m, and ~ t / t_trip - 1 for a demand
+    ~ t^-n; a vanishing demand (the lump passes the gap) is far from tripping (1)."""
+    if name not in ROOT_EXPONENTS:
+        return margin
+    used = 1.0 - margin
+    return 1.0 if used <= 0.0 else used ** (-1.0 / ROOT_EXPONENTS[name]) - 1.0
+
+
 def bisect(f, a: float, b: float, xtol: float) -> float:
     """Root of ``f`` with f(a) > 0 >= f(b) by bisection, to ``xtol``: the last point with f <= 0
     (for the geometric margins, cheap to evaluate; scipy.optimize is not imported)."""

@@ -235,8 +235,9 @@ def _block_iparm() -> np.ndarray:
 #: factorisation, phase 11) is kept for the next solve of the same pattern, which then runs the
 #: numerical factorisation and solve only (phase 23) and releases the factor (phase 0). The
 #: repeated solves are morphed meshes of one topology: the life loop's jam scene (10,752 DOFs),
-#: 0.055 s -> 0.022 s of PARDISO per solve, measured side by side (one process, 2026-12-16), the
-#: result equal to 1e-15. Above it every solve keeps nothing (memory bounded).
+#: 0.89x of PARDISO's time per solve at one MKL thread, 0.86x at two (interleaved on a loaded
+#: machine; 0.055 -> 0.022 s at a quieter minute; docs/benchmarks.md 2026-12-16), the result equal
+#: to 1e-15. Above it every solve keeps nothing (memory bounded).
 KEEP_ANALYSIS_DOFS = 20_000
 
 

@@ -134,3 +134,31 @@ def test_brent_takes_scipy_brentq_s_very_steps(f, a, b, xtol):
     assert own == ref and seen["own"] == seen["scipy"]
     with pytest.raises(ValueError, match="opposite signs"):
         screening.brent(f, a, a + 1e-3 * (b - a), xtol, rtol)
+
+
+def test_the_linearised_margin_makes_a_thickness_law_trip_a_straight_line():
+    """A stress ~ t^-2 on a plate thinning linearly in time: its margin's root found by Brent in
+    fewer solves through ``linear_margin`` (exactly linear then: t / t_trip - 1), at the same root."""
+    t0, rate, t_trip = 8e-3, 2.5e-6, 4e-3  # thickness (m), wear (m/h); trips where t = t_trip
+
+    def margin(h):
+        return 1.0 - (t_trip / (t0 - rate * h)) ** 2
+
+    exact = (t0 - t_trip) / rate
+    n = {"plain": 0, "linear": 0}
+
+    def counted(key, f):
+        def g(h):
+            n[key] += 1
+            return f(h)
+        return g
+
+    plain = screening.brent(counted("plain", margin), 0.0, 2500.0, 0.05, 1e-15)
+    lin = screening.brent(counted("linear", lambda h: screening.linear_margin("weld_stress", margin(h))),
+                          0.0, 2500.0, 0.05, 1e-15)
+    assert abs(plain - exact) <= 0.05 and abs(lin - exact) <= 0.05
+    assert screening.linear_margin("weld_stress", margin(1000.0)) == pytest.approx((t0 - rate * 1000.0) / t_trip - 1.0,
+                                                                                  rel=1e-12)
+    assert n["linear"] < n["plain"]
+    assert screening.linear_margin("jam_weld_stress", 0.3) == 0.3  # not a local thickness law: as it is
+    assert screening.linear_margin("jam_patch_stress", 1.0) == 1.0  # no demand (the lump passes)
