@@ -12,7 +12,8 @@ fresh process with one thread (``OMP_NUM_THREADS``, ``MKL_NUM_THREADS``,
   built) and the second (``warm``), with its phase seconds, the peak resident memory of the
   process over the one after imports and meshing (``peak_bytes_per_dof``, the memory guard's
   figure), and the ``limit``: the direct solve of the reduced system alone (one factorisation
-  and back-substitution, ``seconds.solve`` of the cold call);
+  and back-substitution, ``seconds.solve`` of the cold call); ``process_s``: the whole child
+  process (Python start, imports, meshing, the cold solve) less its warm solve;
 - ``skfem``: stock scikit-fem (``asm(linear_elasticity)`` on an ``ElementVector`` basis,
   ``condense``, ``solve``), on the smaller meshes only (``--stock-max-dofs``);
 - ``fem_other`` (with ``--other DIR``, a checkout of other code, e.g. ``git worktree add --detach
@@ -93,10 +94,16 @@ def emit(**kw):
 
 
 def child(mesh_name: str, what: str, root: Path = ROOT) -> dict:
+    """One fresh process; ``process_s``: its whole wall time (start, imports, meshing, the cold
+    solve, exit) less the warm solve, for ``fem``: what the comparable ``ccx`` process does."""
     env = dict(os.environ, **ONE_THREAD, PYTHONPATH=str(root))
+    t0 = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", CHILD, mesh_name, what], capture_output=True, text=True, env=env,
                          cwd=root, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    wall = time.perf_counter() - t0
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    r["process_s"] = wall - r.get("warm_s", 0.0)
+    return r
 
 
 def write_deck(mesh_name: str, folder: Path) -> Path:
