@@ -23,7 +23,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from .assembly import CHUNK, element_blocks
+from .assembly import element_blocks
+
+#: Elements per scatter of :func:`stiffness`: their node blocks are held at once (28.8 kB per
+#: HexS2 element, 59 MB), and each batch's scatter returns a whole global block array.
+#: Measured, the whole stiffness in a fresh process (docs/benchmarks.md 2026-12-16): 137.6k-DOF
+#: turn (9,600 elements) 0.51-0.60 s in batches of 2,048, 0.76-1.26 s of 4,096, 0.69-1.07 s in
+#: one, 0.70-1.45 s of 512-1,024 (fresh memory is what a cold process pays for: page faults);
+#: 39.8k DOFs (2,400 elements) 0.11-0.19 s of 2,048 and 0.11 s in one.
+BATCH = 2048
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,9 +150,9 @@ def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
                      reduced=red, one_to_one=bool(np.array_equal(target, np.arange(target.size))))
 
 
-def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = CHUNK) -> sp.bsr_matrix:
+def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = BATCH) -> sp.bsr_matrix:
     """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of ``chunk`` elements at a
-    time (bounds the temporary memory, about 30 kB per HexS2 element), scattered by :meth:`BlockPattern.scatter`."""
+    time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter`."""
     nel = pattern.pos.shape[0]
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))

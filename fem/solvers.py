@@ -186,11 +186,11 @@ def _blocked(k: sp.spmatrix) -> bool:
 
 #: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual):
 #: 1 = user values; 2 = METIS nested dissection (the default); 10 = pivot perturbation 1e-8
-#: (the symmetric default); 18 = -1, report nnz(L); 37 = 3, the matrix in BSR format with
-#: 3 x 3 blocks. Everything else 0 = default (no scaling or matching, in-core, 1-based indices,
-#: iterative refinement only after perturbed pivots, which a positive definite matrix does not
-#: produce).
-BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 37: 3}
+#: (the symmetric default); 18 = -1, report nnz(L); 35 = 1, zero-based indices (then MKL reads
+#: each block row-major, as scipy stores it); 37 = 3, the matrix in BSR format with 3 x 3
+#: blocks. Everything else 0 = default (no scaling or matching, in-core, iterative refinement
+#: only after perturbed pivots, which a positive definite matrix does not produce).
+BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 35: 1, 37: 3}
 
 
 def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
@@ -207,10 +207,9 @@ def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     (two in the CSR default); and no scalar CSR copy or triangle of K is built."""
     ku = upper_blocks(k)
     nbr = ku.shape[0] // 3
-    # 1-based indices; MKL reads each block column-major in 1-based BSR
-    data = np.ascontiguousarray(ku.data.transpose(0, 2, 1))
-    ia = (ku.indptr + 1).astype(np.int32)
-    ja = (ku.indices + 1).astype(np.int32)
+    data = np.ascontiguousarray(ku.data)  # zero-based: row-major blocks, scipy's own layout
+    ia = np.ascontiguousarray(ku.indptr, dtype=np.int32)
+    ja = np.ascontiguousarray(ku.indices, dtype=np.int32)
     b = np.ascontiguousarray(f, dtype=float)
     x = np.zeros_like(b)
     if k.shape[0] <= KEEP_ANALYSIS_DOFS:
