@@ -148,13 +148,13 @@ def main() -> int:
                 cold = run_ccx(deck)
                 warm = run_ccx(deck)
                 emit(bench="ccx", mesh=name, round=rnd, ccx_cold_s=cold, ccx_warm_s=warm)
-                r = child(name, "fem")
-                emit(bench="fem", mesh=name, round=rnd, **r)
-                ratios["fem"].append(r["cold_s"] / cold)
-                if other is not None:
-                    ro = child(name, "fem", other)
-                    emit(bench="fem_other", mesh=name, round=rnd, other=str(other), **ro)
-                    ratios["fem_other"].append(ro["cold_s"] / cold)
+                # the process right after ccx runs slower (measured: 0.69 s -> 1.2 s for the same
+                # topology): with --other the two checkouts take turns in that place
+                trees = [("fem", ROOT), ("fem_other", other)] if other is not None else [("fem", ROOT)]
+                for what, root in (trees if rnd % 2 == 0 else trees[::-1]):
+                    r = child(name, "fem", root)
+                    emit(bench=what, mesh=name, round=rnd, **({"other": str(root)} if root != ROOT else {}), **r)
+                    ratios[what].append(r["cold_s"] / cold)
                 if r["dofs"] <= args.stock_max_dofs:
                     emit(bench="skfem", mesh=name, round=rnd, **child(name, "skfem"))
             emit(bench="summary", mesh=name, rounds=args.rounds,
