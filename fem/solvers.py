@@ -196,8 +196,10 @@ BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 35: 1, 37: 3}
 def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     """Solve K u = f with MKL PARDISO (``lib``: the libmkl_rt that pypardiso loaded), real symmetric
     positive definite (mtype 2), on the upper block triangle of ``k`` in PARDISO's BSR input
-    (``iparm[36] = 3``): analysis, factorisation and solve in one call (phase 13), then all of its
-    memory released (phase -1). pypardiso's ``solve`` takes CSR or CSC only, hence this call.
+    (``iparm[36] = 3``, zero-based): analysis, factorisation and solve in one call (phase 13),
+    then all of its memory released (phase -1); up to :data:`KEEP_ANALYSIS_DOFS` the analysis is
+    kept for the next solve of the same pattern (:class:`KeptAnalysis`). pypardiso's ``solve``
+    takes CSR or CSC only, hence these calls.
 
     Measured on the reduced 39.8k-DOF open turn (one thread, docs/benchmarks.md 2026-12-16):
     0.39-0.41 s against 0.68-0.70 s for the same matrix's scalar upper triangle in CSR
