@@ -96,3 +96,19 @@ def test_upper_blocks_hold_the_upper_triangle_once():
     diag = sp.block_diag([a.tocsr()[3 * i:3 * i + 3, 3 * i:3 * i + 3] for i in range(40)])
     assert abs(u + u.T - diag - a).max() == 0.0
     assert abs(sp.triu(u) - sp.triu(a)).max() == 0.0 and sp.tril(u, -3).nnz == 0
+
+
+def test_node_pattern_of_sorted_pairs_is_the_sorted_case_of_np_unique():
+    """The fast path (pairs already strictly increasing) gives what the sorting path gives."""
+    rng = np.random.default_rng(3)
+    rows, cols = np.divmod(np.unique(rng.integers(0, 50 * 50, 400)), 50)
+    fast, pos = blocks.node_pattern(rows, cols, 50)
+    assert np.array_equal(pos, np.arange(rows.size))
+    perm = rng.permutation(rows.size)
+    slow, pos_slow = blocks.node_pattern(rows[perm], cols[perm], 50)  # not sorted: np.unique
+    np.testing.assert_array_equal(fast.indptr, slow.indptr)
+    np.testing.assert_array_equal(fast.indices, slow.indices)
+    np.testing.assert_array_equal(pos_slow, perm)
+    dense = np.zeros((50, 50), dtype=bool)
+    dense[rows, cols] = True
+    assert np.array_equal(np.diff(fast.indptr), dense.sum(axis=1))
