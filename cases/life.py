@@ -30,8 +30,10 @@ solve at the trip. The structure is solved only where it can change the answer
 (``cases.screening``, ``life.screening``): at the start, at every trip, at the end, and at
 the steps where a bound on the demands (stress ~ t^-2, deflection ~ t^-3 from the last
 solve; the peak away from the weld over the region of the thinner root; with ``jam.enabled`` the
-jam scene's stresses, solved together with the operating scene's) lets a structural margin reach zero; a solve that breaks that bound sends the loop back to its last solved step,
-solving every step from there (``on_step`` then sees those steps again);
+jam scene's stresses, solved together with the operating scene's) lets a structural margin
+reach zero (the step's start is solved too where one does trip); a solve that breaks that bound
+sends the loop back to its last solved step, solving every step from there (``on_step`` then
+sees those steps again);
 ``LifePrediction.solves`` says how many ran and why. The governing criterion is
 the first to trip. The loop goes on, for the other criteria, until every criterion has
 tripped, the edge has receded past its limit (the flight no longer carries the bulk, so
@@ -300,12 +302,12 @@ class LifeRun:
             return self.evaluate(new_state, why="margin could trip" if self.screen else "every step")
         self.model.prepare(self.radius_m, new_state.thickness_left_m)  # the mesh still follows every step
         patch = None if self.jam_model is None else self.jam_model.prepare(self.radius_m, new_state.thickness_left_m)
-        if not screening.may_trip(self.bound_margins(new_state, patch), [n for n in self.active if n not in self.trips]):
+        open_criteria = [n for n in self.active if n not in self.trips]
+        if not screening.may_trip(self.bound_margins(new_state, patch), open_criteria):
             passing = self.jam_model is not None and patch is None  # no load: the jam scene's zeros are exact
             return self.carried(new_state, jam=self.jam_model.passing() if passing else None)
         end = self.evaluate(new_state, why="margin could trip")
-        if not self.snap.solved and any(end.margins[n] <= 0.0 for n in self.active
-                                        if n not in self.trips and n not in screening.GEOMETRIC):
+        if not self.snap.solved and any(end.margins[n] <= 0.0 for n in open_criteria if n not in screening.GEOMETRIC):
             # a structural trip in the step: its start solved too, so the root finding starts from
             # solved margins at both ends (as the full loop's); no trip, no solve there
             self.snap = self.history[-1] = self.evaluate(self.state, self.snap.kind, "margin could trip")
