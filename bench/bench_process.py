@@ -9,10 +9,13 @@ Runs, interleaved round by round (A B A B ...), each in a fresh process:
   within 2x of it).
 
 ``--other DIR`` is a checkout of the code to compare with (e.g. ``git worktree add --detach
-/tmp/base 5597b01``); without it only this tree is measured. One JSON line per run, then
-medians and ratios.
+/tmp/base 5597b01``); without it only this tree is measured. ``--bytecode`` runs every
+process with Python's bytecode cache (``__pycache__``, written by a warm-up run), as an
+installed tool runs; without it the environment decides (this sandbox sets
+PYTHONDONTWRITEBYTECODE=1, so every start compiles the project's sources). One JSON line per
+run, then medians and ratios.
 
-    python bench/bench_process.py [--rounds 5] [--other /tmp/base] [--case cases/lx200.toml]
+    python bench/bench_process.py [--rounds 5] [--other /tmp/base] [--case cases/lx200.toml] [--bytecode]
 """
 
 from __future__ import annotations
@@ -42,8 +45,13 @@ print(json.dumps({"seconds": pred.seconds["total"], "evaluations": pred.evaluati
 """
 
 
+BYTECODE = {"on": False}
+
+
 def _run(tree: Path, args: list[str]) -> tuple[float, str]:
     env = dict(os.environ, **ENV1, PYTHONPATH=str(tree))
+    if BYTECODE["on"]:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
     t0 = time.perf_counter()
     out = subprocess.run([sys.executable, *args], cwd=tree, env=env, capture_output=True, text=True, check=True)
     return time.perf_counter() - t0, out.stdout
@@ -54,10 +62,15 @@ def main() -> int:
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--other", default=None, help="another checkout to compare with")
     ap.add_argument("--case", default="cases/lx200.toml")
+    ap.add_argument("--bytecode", action="store_true", help="with Python's bytecode cache (warmed first)")
     args = ap.parse_args()
+    BYTECODE["on"] = args.bytecode
     trees = {"this": ROOT}
     if args.other:
         trees["other"] = Path(args.other).resolve()
+    if args.bytecode:  # one unmeasured run per tree writes its __pycache__
+        for tree in trees.values():
+            _run(tree, ["-m", "cases.cli", "life", args.case, "--no-output", "-q"])
     rows = []
     for rnd in range(args.rounds):
         for name, tree in trees.items():
@@ -74,7 +87,7 @@ def main() -> int:
     def med(what, tree, key):
         return statistics.median(r[key] for r in rows if r["what"] == what and r["tree"] == tree)
 
-    summary = {"what": "summary", "rounds": args.rounds, "case": args.case,
+    summary = {"what": "summary", "rounds": args.rounds, "case": args.case, "bytecode": args.bytecode,
                "floor_s": med("floor", "-", "wall_s")}
     for name in trees:
         summary[f"process_{name}_s"] = med("process", name, "wall_s")
