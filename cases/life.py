@@ -24,7 +24,7 @@ ever jumps a layer boundary or zero thickness). Steps are bounded by
 ``life.max_thickness_step_fraction`` of nominal thickness at the fastest-wearing radius
 and by the change of every open margin, and end on wear events; they exist to bracket the structural margins. Each trip time
 is then located between the two steps that bracket it, to ``life.tolerance_hours``: a
-structural one by Brent's method, re-evaluating the structure at the trial times; a
+structural one by regula falsi (``wear.roots``), re-evaluating the structure at the trial times; a
 geometric one (thickness, edge recession) by bisection on the wear state alone, then one
 solve at the trip. The structure is solved only where it can change the answer
 (``cases.screening``, ``life.screening``): at the start, at every trip, at the end, and at
@@ -52,6 +52,7 @@ import numpy as np
 
 import mesh
 from wear.evolution import ThicknessState, WearModel
+from wear.roots import bracketed_root
 
 from . import adapters, screening
 from .inspection import Inspection
@@ -330,7 +331,7 @@ class LifeRun:
         """The trip time (s) of one margin between the current snapshot and the step's end ``b``,
         and the snapshot there.
 
-        A structural margin: Brent's method, solving the structure at every trial time. A
+        A structural margin: regula falsi with inverse quadratic steps (``wear.roots.bracketed_root``), solving the structure at every trial time. A
         geometric one (thickness, edge recession) depends on the wear state alone: bisection on
         it to a small fraction of the tolerance, then one solve at the trip to confirm.
         """
@@ -342,10 +343,10 @@ class LifeRun:
             if root == t_b and b.solved:  # the step's end, solved already: that solve confirms the trip
                 return root, replace(b, kind=trials.kind)
             return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation")
-        # Brent's method needs f(a) > 0 >= f(b): the two step snapshots give both ends for free
-        # (cases.screening.brent: scipy.optimize.brentq's iteration without its ~0.2 s import)
-        root = t_b if b.margins[name] == 0.0 else screening.brent(trials.linearised, t_a, t_b, self.tol_s,
-                                                                  4 * np.finfo(float).eps)
+        # a bracketed root finder needs f(a) > 0 >= f(b): the two step snapshots give both ends
+        # for free (wear.roots.bracketed_root: no scipy.optimize import, ~0.2 s of a cold start)
+        root = t_b if b.margins[name] == 0.0 else bracketed_root(trials.linearised, t_a, t_b, self.tol_s,
+                                                           4 * np.finfo(float).eps)
         snap = trials.snapshot(root)
         return root, snap if snap.kind == trials.kind else replace(snap, kind=trials.kind)
 
@@ -439,7 +440,7 @@ class _Trials:
     def linearised(self, t_s: float) -> float:
         """The margin as (capacity / demand)^(1/n) - 1 (n the demand's thickness exponent,
         ``cases.screening.ROOT_EXPONENTS``): the same sign and root, and nearly linear in the
-        thickness, which wear makes linear in time, so Brent's first interpolations land close."""
+        thickness, which wear makes linear in time, so the first secant lands close."""
         return screening.linear_margin(self.name, self.margin(t_s))
 
 

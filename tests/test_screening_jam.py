@@ -115,30 +115,44 @@ def test_jam_bound_factors_on_a_uniform_thinning():
     assert b["weld_stress_pa"] == pytest.approx(50e6 * force, rel=1e-12)
 
 
-@pytest.mark.parametrize("f, a, b, xtol", [
-    (lambda x: 1.0 - x ** 3 / 8.0, 0.0, 5.0, 1e-9),
-    (lambda x: np.cos(x) - x, 0.0, 2.0, 1e-12),
-    (lambda x: np.exp(-x / 1000.0) - 0.2, 10.0, 9000.0, 180.0),   # a margin in seconds, tolerance 0.05 h
-    (lambda x: 1.0 - 1e-4 * x if x < 5000.0 else -1.0, 0.0, 6000.0, 180.0),  # a jump (a lump that passes)
-    (lambda x: (x - 1234.5) ** 3, 0.0, 5000.0, 1e-6),              # a triple root: slow interpolation
+@pytest.mark.parametrize("f, a, b, xtol, root", [
+    (lambda x: 1.0 - x ** 3 / 8.0, 0.0, 5.0, 1e-9, 2.0),
+    (lambda x: np.cos(x) - x, 0.0, 2.0, 1e-12, 0.7390851332151607),      # the Dottie number
+    (lambda x: np.exp(-x / 1000.0) - 0.2, 10.0, 9000.0, 180.0, 1000.0 * np.log(5.0)),  # a margin in s, 0.05 h
+    (lambda x: 1.0 - 1e-4 * x if x < 5000.0 else -1.0, 0.0, 6000.0, 180.0, 5000.0),  # a jump (a lump that passes)
+    (lambda x: (x - 1234.5) ** 3, 0.0, 5000.0, 1e-6, 1234.5),              # a triple root: slow interpolation
+    (lambda x: -(x - 1234.5) ** 3, 0.0, 5000.0, 1e-6, 1234.5),             # f(a) > 0 > f(b), as a margin
 ])
-def test_brent_takes_scipy_brentq_s_very_steps(f, a, b, xtol):
-    """cases.screening.brent (the life loop's structural trips, without scipy.optimize's import)
-    evaluates f at the very points scipy.optimize.brentq does and returns its root."""
+def test_bracketed_root_finds_the_closed_form_roots_within_the_tolerance(f, a, b, xtol, root):
+    """wear.roots.bracketed_root (the life loop's structural trips and the ring model's bulk speed,
+    without scipy.optimize's import): within xtol of the exact root, in no more evaluations than
+    scipy.optimize.brentq needs plus two."""
     from scipy.optimize import brentq
 
+    from wear.roots import bracketed_root
+
     rtol = 4 * np.finfo(float).eps
-    seen = {"scipy": [], "own": []}
-    ref = brentq(lambda x: seen["scipy"].append(x) or f(x), a, b, xtol=xtol, rtol=rtol)
-    own = screening.brent(lambda x: seen["own"].append(x) or f(x), a, b, xtol, rtol)
-    assert own == ref and seen["own"] == seen["scipy"]
+    n = {"own": 0, "scipy": 0}
+
+    def counted(key):
+        def g(x):
+            n[key] += 1
+            return f(x)
+        return g
+
+    got = bracketed_root(counted("own"), a, b, xtol, rtol)
+    assert abs(got - root) <= xtol
+    brentq(counted("scipy"), a, b, xtol=xtol, rtol=rtol)
+    assert n["own"] <= n["scipy"] + 2
     with pytest.raises(ValueError, match="opposite signs"):
-        screening.brent(f, a, a + 1e-3 * (b - a), xtol, rtol)
+        bracketed_root(f, a, a + 1e-3 * (b - a), xtol, rtol)
 
 
 def test_the_linearised_margin_makes_a_thickness_law_trip_a_straight_line():
-    """A stress ~ t^-2 on a plate thinning linearly in time: its margin's root found by Brent in
-    fewer solves through ``linear_margin`` (exactly linear then: t / t_trip - 1), at the same root."""
+    """A stress ~ t^-2 on a plate thinning linearly in time: its margin's root found by regula
+    falsi in fewer solves through ``linear_margin`` (exactly linear then: t / t_trip - 1), at the same root."""
+    from wear.roots import bracketed_root
+
     t0, rate, t_trip = 8e-3, 2.5e-6, 4e-3  # thickness (m), wear (m/h); trips where t = t_trip
 
     def margin(h):
@@ -153,9 +167,9 @@ def test_the_linearised_margin_makes_a_thickness_law_trip_a_straight_line():
             return f(h)
         return g
 
-    plain = screening.brent(counted("plain", margin), 0.0, 2500.0, 0.05, 1e-15)
-    lin = screening.brent(counted("linear", lambda h: screening.linear_margin("weld_stress", margin(h))),
-                          0.0, 2500.0, 0.05, 1e-15)
+    plain = bracketed_root(counted("plain", margin), 0.0, 2500.0, 0.05, 1e-15)
+    lin = bracketed_root(counted("linear", lambda h: screening.linear_margin("weld_stress", margin(h))),
+                   0.0, 2500.0, 0.05, 1e-15)
     assert abs(plain - exact) <= 0.05 and abs(lin - exact) <= 0.05
     assert screening.linear_margin("weld_stress", margin(1000.0)) == pytest.approx((t0 - rate * 1000.0) / t_trip - 1.0,
                                                                                   rel=1e-12)

@@ -125,3 +125,19 @@ def test_life_error_estimate_of_a_structurally_governed_life():
     # a geometric criterion: the life does not depend on the structural model
     plain = load_case(CASES / "lx200.toml")
     assert life_error(predict_life(plain, choice=est.choice), est) == 0.0
+
+
+def test_a_jam_governed_life_has_no_operating_model_error_and_says_why():
+    """A life governed by a jam criterion depends on the jam scene's model: the operating
+    model's estimate is neither 0 (as for a geometric criterion) nor applied: not estimated."""
+    from types import SimpleNamespace
+
+    from cases.commands.life import _estimate_skipped
+    from cases.selection import life_error
+
+    for gov in ("jam_patch_stress", "jam_weld_stress"):
+        pred = SimpleNamespace(governing_criterion=gov, life_hours=1276.9, model="sector HexS2 10x2")
+        assert life_error(pred, None) is None
+        assert "criterion of the jam scene" in _estimate_skipped(pred)
+    geo = SimpleNamespace(governing_criterion="thickness", life_hours=1457.0, model="sector HexS2 10x2")
+    assert life_error(geo, None) == 0.0 and "a geometric criterion" in _estimate_skipped(geo)

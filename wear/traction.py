@@ -45,6 +45,7 @@ from .fluctuation import fluctuation_speed, mean_friction_fraction, mean_slip_sp
 from .kinematics import helix_angle, limit_speed, sliding_speed
 from .params import G, Bulk, FlightGeometry, InputError, Kinematics, OperatingPoint, rad_per_s_to_rpm
 from .quadrature import radial_nodes
+from .roots import bracketed_root
 
 SLIDING, STATIC, EMPTY = "sliding", "static", "empty"
 
@@ -155,34 +156,8 @@ def _ring_fluctuating(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, ki
         return w, w, False
     if f(0.0) >= 0.0:
         return surf(0.0), 0.0, True
-    om = _illinois(f, 0.0, w, xtol=1e-13 * w)
+    om = bracketed_root(f, 0.0, w, xtol=1e-13 * w)  # f(0) < 0 < f(w) here
     return surf(om), om, True
-
-
-def _illinois(f, lo: float, hi: float, xtol: float, max_iter: int = 200) -> float:
-    """Root of f in [lo, hi] with f(lo) < 0 < f(hi): regula falsi with the Illinois modification
-    (superlinear, bracket kept). Pure Python so that a default life does not import
-    scipy.optimize (issue 13's start-up budget)."""
-    flo, fhi = f(lo), f(hi)
-    side = 0
-    for _ in range(max_iter):
-        x = (lo * fhi - hi * flo) / (fhi - flo)
-        fx = f(x)
-        if fx == 0.0:
-            return x
-        if fx < 0.0:
-            lo, flo = x, fx
-            if side == -1:
-                fhi *= 0.5
-            side = -1
-        else:
-            hi, fhi = x, fx
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        if hi - lo <= xtol:
-            break
-    return 0.5 * (lo + hi) if hi - lo <= xtol else x
 
 
 def janssen_ratio(bulk: Bulk) -> float:

@@ -82,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
         extra["versions"] = versions()
         extra.update(version=extra["versions"]["flightlife"], solver=_solver_used(pred))
     if skipped is not None:
-        extra["model_error"] = {"model": choice.label, "skipped": skipped, "life_relative_error": 0.0}
+        extra["model_error"] = {"model": choice.label, "skipped": skipped,
+                                "life_relative_error": None if pred.governing_criterion.startswith("jam_") else 0.0}
     else:
         extra["model_error"] = {**model_error.summary(), "life_relative_error": life_error(pred, model_error)}
     if out_dir is not None:
@@ -124,11 +125,16 @@ def _estimate_skipped(pred) -> str | None:
     (``cases.selection.life_error`` is 0 for it): skipped there (issue 13). A structurally
     governed life, or one with no trip, gets the estimate.
     """
+    from ..life_results import JAM_CRITERIA
     from ..selection import STRUCTURAL
 
     gov = pred.governing_criterion
     if gov is None or gov in STRUCTURAL:
         return None
+    if gov in JAM_CRITERIA:
+        return (f"the life is governed by {gov}, a criterion of the jam scene: the operating model's "
+                "estimate does not apply to it, and the jam model's own error is not estimated per run "
+                "(its convergence over three levels: docs/fem.md, \"The jam scene\")")
     return (f"the case pins the model ({pred.model}) and the life is governed by {gov}, a geometric "
             "criterion, which does not depend on the structural model")
 
