@@ -27,8 +27,8 @@ def bracketed_root(f, a: float, b: float, xtol: float, rtol: float = 0.0, max_it
     """A root of ``f`` in [a, b], where f(a) and f(b) have opposite signs (or one is 0).
 
     Returns the end with the smaller |f| of a bracket at most ``xtol + rtol |x|`` wide, or a
-    point where f is exactly 0; after ``max_iter`` steps the last point. Raises ValueError when f(a) and f(b)
-    have the same sign.
+    point where f is exactly 0; after ``max_iter`` steps the last point. Raises ValueError
+    when f(a) and f(b) have the same sign.
     """
     fa, fb = f(a), f(b)
     if fa == 0.0:
