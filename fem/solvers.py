@@ -225,10 +225,12 @@ def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     return x
 
 
-def _block_iparm() -> np.ndarray:
+def _block_iparm(ordering: int = BLOCK_IPARM[2]) -> np.ndarray:
+    """:data:`BLOCK_IPARM` as PARDISO's zero-based array, with the fill-reducing ``ordering`` (iparm 2)."""
     iparm = np.zeros(64, dtype=np.int32)
     for i, v in BLOCK_IPARM.items():
         iparm[i - 1] = v
+    iparm[1] = ordering
     return iparm
 
 
@@ -240,6 +242,13 @@ def _block_iparm() -> np.ndarray:
 #: machine; 0.055 -> 0.022 s at a quieter minute; docs/benchmarks.md 2026-12-16), the result equal
 #: to 1e-15. Above it every solve keeps nothing (memory bounded).
 KEEP_ANALYSIS_DOFS = 20_000
+#: PARDISO's fill-reducing ordering (iparm 2) of a kept analysis: 0 = minimum degree. Measured on the
+#: jam scene's 10,752-DOF open turn (3,584 block nodes, a strip; docs/benchmarks.md 2026-12-16, "The
+#: jam scene's life: ..."): nnz(L) 277.5k against METIS's 367.5k, 24 against 44 MFLOP, analysis
+#: 0.006 against 0.02-0.06 s, factorisation 0.026 against 0.041 s at one MKL thread (0.026 / 0.021 at
+#: two); the jam life 0.89x (four interleaved rounds). Above 20k DOFs METIS stays (i13turn measured
+#: minimum degree 1.7x slower at 137.6k DOFs; docs/benchmarks.md, cold full turns).
+KEPT_ORDERING = 0
 
 
 class KeptAnalysis:
@@ -259,7 +268,7 @@ class KeptAnalysis:
         n = ia.size - 1
         if key != self.key:
             self.release(lib)
-            self.pt, self.iparm = np.zeros(64, dtype=np.int64), _block_iparm()
+            self.pt, self.iparm = np.zeros(64, dtype=np.int64), _block_iparm(KEPT_ORDERING)
             err = _pardiso_call(lib, self.pt, 11, n, data, ia, ja, self.iparm, b, x)
             # the arrays phase -1 is called with later (it reads none of their values)
             self.key, self.args = key, (n, data, ia.copy(), ja.copy(), self.iparm, b, x)
