@@ -348,8 +348,8 @@ def weld_stress(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Ma
     thickness t_root measured on the mesh)."""
     se = topo.shaft_elements
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
-    ke = assembly.element_stiffness(assembly.scalar_gradients(basis, se), basis.dx[se], lam, mu)
-    qe = np.einsum("eij,ej->ei", ke, u[topo.edofs[se]])
+    qe = element_forces(assembly.scalar_gradients(basis, se), basis.dx[se], u.reshape(-1, 3)[basis.element_dofs[:, se].T],
+                        lam, mu)
     pos = _shaft_position(topo, flight_mesh.mesh.t.shape[1])
     if fe_body is not None:
         qe -= fe_body[se]
@@ -363,6 +363,15 @@ def weld_stress(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Ma
     zeta, t_root = _root_section(flight_mesh, pts)
     station, area, centres = weld_stations(flight_mesh, topo, t_root)
     return linearised(forces, pts, zeta, station[el_idx], area, centres), t_root
+
+
+def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
+    """The elements' nodal forces K_e u_e (nel, 3 nb), in the vector-DOF order ``3 a + i``, as the
+    internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3):
+    the same as the element stiffness times the displacement (linear elasticity), without forming
+    the (3 nb)^2 matrices. ``grads`` (nel, nq, nb, 3) (``assembly.scalar_gradients``), ``dx`` (nel, nq)."""
+    sig = cauchy_stress(displacement_gradient(grads, u_local), lam, mu)
+    return np.einsum("eq,eqij,eqaj->eai", dx, sig, grads, optimize=True).reshape(grads.shape[0], -1)
 
 
 def _shaft_position(topo: Topology, n_elements: int) -> np.ndarray:
