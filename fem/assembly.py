@@ -21,8 +21,11 @@ CHUNK = 4096
 
 
 def scalar_gradients(basis, elements: np.ndarray | None = None) -> np.ndarray:
-    """Physical gradients of the scalar basis functions, shape (nel, nqp, nbfun, 3)."""
-    g = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
+    """Physical gradients of the scalar basis functions, shape (nel, nqp, nbfun, 3) (of ``elements``
+    only: a ``fem.cells.CellValues`` holds them stacked already, a stock basis is stacked first)."""
+    g = getattr(basis, "grads", None)  # (nb, 3, nel, nq)
+    if g is None:
+        g = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])
     if elements is not None:
         g = g[:, :, elements]
     return np.ascontiguousarray(g.transpose(2, 3, 0, 1))
@@ -48,14 +51,17 @@ def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray |
     K_e[a i, b j] = sum_q w_q (lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_ak G_bk). With
     T_ij[a, b] = sum_q w_q G_ai G_bj (6 batched products; T_ji = T_ij^T):
     K_ii = (lam + mu) T_ii + mu (T_00 + T_11 + T_22), K_ij = lam T_ij + mu T_ij^T, K_ji = K_ij^T,
-    each written into its place in ``out``, :data:`CACHE_CHUNK` elements at a time (no
-    permutation copy of a whole (nel, 3 nb, 3 nb) array).
+    each written contiguously into a (c, 3, 3, nb, nb) work array and moved into ``out`` in one strided
+    copy, :data:`CACHE_CHUNK` elements at a time (no permutation copy of a whole (nel, 3 nb, 3 nb)
+    array). Measured on the jam scene's 640-element open turn (docs/benchmarks.md 2026-12-16): 0.0145
+    against 0.018 s for writing each component pair straight into the strided node blocks.
     """
     nb, dim, nel, _ = grads.shape
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
     if out is None:
         out = np.empty((nel, nb, nb, dim, dim))
+    work = np.empty((min(nel, CACHE_CHUNK), dim, dim, nb, nb))  # component-major: contiguous writes
     for lo in range(0, nel, CACHE_CHUNK):  # blocks of elements, vectorised within each
         hi = min(nel, lo + CACHE_CHUNK)
         g = np.ascontiguousarray(grads[:, :, lo:hi].transpose(1, 2, 0, 3))  # (3, c, nb, nq)
@@ -63,15 +69,16 @@ def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray |
         t = {(i, j): np.matmul(gw[i], g[j].transpose(0, 2, 1)) for i in range(dim) for j in range(i, dim)}
         la, m = lam_e[lo:hi, None, None], mu_e[lo:hi, None, None]
         ms = m * sum(t[i, i] for i in range(dim))
-        o = out[lo:hi]
+        w = work[:hi - lo]
         for i in range(dim):
-            np.multiply(t[i, i], la + m, out=o[..., i, i])
-            o[..., i, i] += ms
+            np.multiply(t[i, i], la + m, out=w[:, i, i])
+            w[:, i, i] += ms
             for j in range(i + 1, dim):
-                k = o[..., i, j]
+                k = w[:, i, j]
                 np.multiply(t[i, j], la, out=k)
                 k += m * t[i, j].transpose(0, 2, 1)
-                o[..., j, i] = k.transpose(0, 2, 1)
+                w[:, j, i] = k.transpose(0, 2, 1)
+        out[lo:hi] = w.transpose(0, 3, 4, 1, 2)  # one strided pass into the node-block layout
     return out
 
 

@@ -1,0 +1,81 @@
+"""A command's process: the C allocator keeps freed large arrays, numpy's OpenBLAS runs one thread.
+
+:func:`configure` (called by ``cases.cli.main``; a library caller's process is left as it is) does both.
+
+**The allocator.** glibc's malloc serves a request above its mmap threshold (128 kB at first, raised as large
+blocks are freed, at most 32 MB on 64-bit) from a fresh ``mmap`` and gives the top of its heap
+back to the system above its trim threshold; numpy then pays one page fault per 4 kB page the
+first time it writes a new array. A life with the jam scene allocates and frees arrays of
+10-20 MB at every solve of its 10,752-DOF open turn (the element blocks, the scattered blocks,
+the reduced and upper block matrices, PARDISO's input), so most of that memory was fresh each
+time: in a fresh process the block scatter product (scipy's ``csc_matvecs``) took 0.17 s of the
+life against 0.04 s once the allocator had settled in a second life in the same process
+(profiled, docs/benchmarks.md 2026-12-16, "The jam scene's life: minimum degree, the allocator
+and one OpenBLAS thread").
+
+:func:`keep_freed_memory` fixes both thresholds (``mallopt``, as the environment variables
+``MALLOC_MMAP_THRESHOLD_`` / ``MALLOC_TRIM_THRESHOLD_`` would): requests up to
+:data:`MMAP_THRESHOLD_BYTES` come from the heap, and up to :data:`TRIM_THRESHOLD_BYTES` of freed
+memory stays there for the next request. The process keeps its peak memory instead of returning
+it (the jam life's peak is about 200 MB). Elsewhere than glibc (no ``mallopt``) it does nothing.
+
+**BLAS threads.** numpy's OpenBLAS and MKL (PARDISO, ``fem.solvers``) each keep a pool of two
+threads on this 2-core machine, and a pool's threads spin a while after their work: right after a
+PARDISO factorisation numpy's small BLAS calls (the residual's norms: 1.4 ms each for a 10,752-entry
+vector) waited for a core. With OpenBLAS on one thread one jam solve took 0.068 s against 0.092 s
+(medians of 10 warm solves, one process each; MKL left at its default). numpy's BLAS work in this
+project is small (vector norms, batched 20 x 27 products; docs/benchmarks.md has the default life's
+and the jam life's whole process side by side).
+:data:`OPENBLAS_THREADS` is set where the user has not set ``OPENBLAS_NUM_THREADS``: in the
+environment (for a library loaded later, e.g. scipy's own OpenBLAS) and, through ``threadpoolctl``,
+in every OpenBLAS already loaded.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+
+#: mallopt's parameter numbers (glibc's malloc.h).
+M_TRIM_THRESHOLD = -1
+M_MMAP_THRESHOLD = -3
+#: The largest mmap threshold glibc accepts on 64-bit (its DEFAULT_MMAP_THRESHOLD_MAX, 32 MB):
+#: every array of a jam solve (at most about 20 MB) then comes from the heap.
+MMAP_THRESHOLD_BYTES = 32 * 2**20
+#: Freed memory kept at the heap's top before any is returned (assumption: a bound on what a process
+#: holds beyond its need; 2.5x the jam life's peak of about 200 MB).
+TRIM_THRESHOLD_BYTES = 512 * 2**20
+#: numpy's (and scipy's) OpenBLAS threads in a command's process (module docstring: measured).
+OPENBLAS_THREADS = 1
+
+
+def configure() -> None:
+    """The process policy of a command (module docstring): :func:`keep_freed_memory` and
+    :func:`one_blas_thread`."""
+    keep_freed_memory()
+    one_blas_thread()
+
+
+def one_blas_thread() -> bool:
+    """OpenBLAS on :data:`OPENBLAS_THREADS` threads unless ``OPENBLAS_NUM_THREADS`` is set; True when set here."""
+    if "OPENBLAS_NUM_THREADS" in os.environ:
+        return False
+    os.environ["OPENBLAS_NUM_THREADS"] = str(OPENBLAS_THREADS)
+    from threadpoolctl import ThreadpoolController
+
+    ThreadpoolController().select(internal_api="openblas").limit(limits=OPENBLAS_THREADS)
+    return True
+
+
+def keep_freed_memory() -> bool:
+    """Fix glibc's mmap and trim thresholds (module docstring); True when both were set."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes, mallopt.restype = (ctypes.c_int, ctypes.c_int), ctypes.c_int
+    return bool(mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)) & bool(mallopt(M_TRIM_THRESHOLD,
+                                                                               TRIM_THRESHOLD_BYTES))
