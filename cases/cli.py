@@ -86,9 +86,9 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser(argv)
     args = parser.parse_args(argv)
-    from .process import configure
+    from .process import keep_freed_memory
 
-    configure()  # freed large arrays reused, one OpenBLAS thread (cases.process: measured)
+    keep_freed_memory()  # freed large arrays reused by the next solve (cases.process: measured)
     try:
         return int(args._run(args) or 0)
     except KeyboardInterrupt:

@@ -1,6 +1,8 @@
 """A command's process: the C allocator keeps freed large arrays, numpy's OpenBLAS runs one thread.
 
-:func:`configure` (called by ``cases.cli.main``; a library caller's process is left as it is) does both.
+:func:`keep_freed_memory` is called by ``cases.cli.main`` for every command, :func:`one_blas_thread` by
+the ``life`` command where the jam scene runs (its PARDISO solves); a library caller's process is left
+as it is.
 
 **The allocator.** glibc's malloc serves a request above its mmap threshold (128 kB at first, raised as large
 blocks are freed, at most 32 MB on 64-bit) from a fresh ``mmap`` and gives the top of its heap
@@ -23,9 +25,10 @@ it (the jam life's peak is about 200 MB). Elsewhere than glibc (no ``mallopt``) 
 threads on this 2-core machine, and a pool's threads spin a while after their work: right after a
 PARDISO factorisation numpy's small BLAS calls (the residual's norms: 1.4 ms each for a 10,752-entry
 vector) waited for a core. With OpenBLAS on one thread one jam solve took 0.068 s against 0.092 s
-(medians of 10 warm solves, one process each; MKL left at its default). numpy's BLAS work in this
-project is small (vector norms, batched 20 x 27 products; docs/benchmarks.md has the default life's
-and the jam life's whole process side by side).
+(medians of 10 warm solves, one process each; MKL left at its default; interleaved in one process,
+12 rounds: 0.093 against 0.108 s). numpy's BLAS work in this project is small (vector norms,
+batched 20 x 27 products). Not done for every command: threadpoolctl's import is 15-25 ms of a
+start without the bytecode cache, and the default life runs no PARDISO solve.
 :data:`OPENBLAS_THREADS` is set where the user has not set ``OPENBLAS_NUM_THREADS``: in the
 environment (for a library loaded later, e.g. scipy's own OpenBLAS) and, through ``threadpoolctl``,
 in every OpenBLAS already loaded.
@@ -48,13 +51,6 @@ MMAP_THRESHOLD_BYTES = 32 * 2**20
 TRIM_THRESHOLD_BYTES = 512 * 2**20
 #: numpy's (and scipy's) OpenBLAS threads in a command's process (module docstring: measured).
 OPENBLAS_THREADS = 1
-
-
-def configure() -> None:
-    """The process policy of a command (module docstring): :func:`keep_freed_memory` and
-    :func:`one_blas_thread`."""
-    keep_freed_memory()
-    one_blas_thread()
 
 
 def one_blas_thread() -> bool:

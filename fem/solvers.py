@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes
 import glob
 import importlib.util
+import math
 import os
 import sys
 from functools import lru_cache
@@ -133,9 +134,18 @@ RESIDUAL_LIMIT = 1e-4
 
 def residual(k: sp.spmatrix, u: np.ndarray, f: np.ndarray) -> float:
     """Relative residual |K u - f| / |f| (the absolute one when f = 0)."""
-    nf = float(np.linalg.norm(f))
-    r = float(np.linalg.norm(k @ u - f))
+    nf = _norm(f)
+    r = _norm(k @ u - f)
     return r / nf if nf > 0.0 else r
+
+
+def _norm(x: np.ndarray) -> float:
+    """The 2-norm of a vector as a plain sum of squares, not BLAS: above 10,000 entries OpenBLAS's
+    dot wakes its second thread, which then competes for the 2 cores with PARDISO's MKL threads
+    (measured: 1.4 ms a norm of the jam scene's 10,752 DOFs, one warm jam solve 0.092 s against
+    0.068 s with OpenBLAS on one thread; docs/benchmarks.md 2026-12-16). No overflow: |x|^2 of
+    forces in newtons is far below the float range."""
+    return math.sqrt(float(np.sum(x * x)))
 
 
 def _ill_conditioned(n: int, what: str) -> FemError:

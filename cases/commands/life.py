@@ -65,6 +65,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_output:  # checked before any work; '' is refused, not replaced by the default
         out_dir = check_output_dir(Path("out") / Path(args.case).stem if args.out is None else args.out, "--out")
     case = case_from_args(args)
+    if case["jam.enabled"]:  # the jam scene's PARDISO solves next to numpy's BLAS (cases.process: measured)
+        from ..process import one_blas_thread
+
+        one_blas_thread()
     drive = _drive(case)  # before any work: a bad torque limit is one line, exit 2
     insp = read_inspection(args.inspection, case) if args.inspection else None
     pinned = ModelChoice.from_case(case, model=args.model) if args.model else None
