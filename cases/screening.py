@@ -33,7 +33,7 @@ deflection) change only because the flight gets thinner. The bound used here:
   T_lim / r_c. From the solved jam state (patch P_ref, weld W_ref; patch radius r_c,ref, width
   w_ref), :func:`jam_bounds`:
 
-      P <= P_ref rho_band^-2 (r_c,ref / r_c) (w_ref / w)       W <= W_ref rho_root^-2 (r_c,ref / r_c) rho_path^-1
+      P <= P_ref rho_band^-2 (r_c,ref / r_c) (w_ref / w)       W <= W_ref rho_root^-2 (r_c,ref / r_c) rho_path^-0.5
 
   with rho_band the thinning ratio over the radial band of both patches (the plate under the
   lump bends ~ t^-2), rho_root over r - r_i <= 2 t_root (the weld's section), rho_path over the
@@ -41,7 +41,7 @@ deflection) change only because the flight gets thinner. The bound used here:
   among the weld stations). The force ratio is statics (T_lim / r_c grows as the edge recedes
   and r_c falls; the lump's moment about the axis is T_lim whatever r_c); the narrowing
   w_ref / w (the same force on a narrower band: a bending moment per unit width ~ 1 / w) and
-  the path's exponent 1 are assumptions, NOT in the paper and not derived: over every pair of
+  the path's exponent 0.5 are assumptions, NOT in the paper and not derived: over every pair of
   solved states of the full loops on lx200 (both kinematics) the stress under the patch grew at
   most as rho_band^-1.3 and the weld stress as rho_path^-0.33 beyond rho_root^-2. Where the
   lump passes the gap (w <= 0) the jam loads nothing: both demands are exactly 0 (no solve).
@@ -90,8 +90,11 @@ ROOT_BAND = 2.0
 #: Power of the thinning ratio over the flight between the root and the patch (the lump's load path)
 #: in the jam weld's bound: that flight only redistributes the load among the weld stations
 #: (assumption, NOT in the paper; measured over every pair of solved states of the full loops on
-#: lx200, both kinematics, the weld stress grew at most as this ratio^-0.33 beyond the root's ratio^-2).
-REDISTRIBUTION_EXPONENT = 1.0
+#: lx200, both kinematics, the weld stress grew at most as this ratio^-0.33 beyond the root's ratio^-2;
+#: 0.5 keeps a margin over that. Was 1.0: 0.5 saves one jam solve of the lx200 life per kinematics
+#: (granular 11 -> 10, paper 16 -> 15) and one or two on the hardfaced, duty and gabler variants, all
+#: trips unchanged and no bound violated on any of them (issue 13, i13jam2, 2026-12-16).
+REDISTRIBUTION_EXPONENT = 0.5
 #: Power of the patch's narrowing w_ref / w in the bound of the stress under it (assumption, NOT in
 #: the paper: the same force on a narrower band, a bending moment per unit width ~ 1 / w).
 NARROWING_EXPONENT = 1.0

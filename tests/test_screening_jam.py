@@ -94,8 +94,8 @@ def test_a_broken_jam_bound_rewinds_and_still_finds_every_trip(full_loops, monke
 
 def test_jam_bound_factors_on_a_uniform_thinning():
     """The bound's factors, by hand: a flight thinned uniformly by rho = 0.8 with the patch
-    unchanged is bounded by rho^-2 under the patch and rho^-3 at the weld (root rho^-2, load path
-    rho^-1); the patch at a receded edge adds the force ratio r_c,ref / r_c and the narrowing
+    unchanged is bounded by rho^-2 under the patch and rho^-2.5 at the weld (root rho^-2, load path
+    rho^-0.5); the patch at a receded edge adds the force ratio r_c,ref / r_c and the narrowing
     w_ref / w."""
     from cases.jam import JamStructure
     from fem.loads import PatchLoad
@@ -107,7 +107,7 @@ def test_jam_bound_factors_on_a_uniform_thinning():
                        patch=p0)
     b = screening.jam_bounds(ref, t0, p0, 0.8 * t0, 0.0004, r)
     assert b["patch_stress_pa"] == pytest.approx(100e6 / 0.8 ** 2, rel=1e-12)
-    assert b["weld_stress_pa"] == pytest.approx(50e6 / 0.8 ** 3, rel=1e-12)
+    assert b["weld_stress_pa"] == pytest.approx(50e6 / 0.8 ** 2.5, rel=1e-12)
     p1 = PatchLoad(np.pi, 0.1, 0.085, 0.09, 100.0)  # the edge receded 10 mm, the patch 5 mm wide
     b = screening.jam_bounds(ref, t0, p1, t0, 0.0004, r)
     force = p0.centre_radius_m / p1.centre_radius_m
