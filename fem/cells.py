@@ -151,10 +151,22 @@ def _det_inv(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @lru_cache(maxsize=8)
-def _quadrature(refdom, intorder: int) -> tuple[np.ndarray, np.ndarray]:
+def quadrature_rule(refdom, intorder: int) -> tuple[np.ndarray, np.ndarray]:
+    """skfem's rule of degree ``intorder`` on ``refdom`` (cells or facets), computed once."""
     from skfem.quadrature import get_quadrature
 
     return get_quadrature(refdom, intorder)
+
+
+#: skfem's DOF numbering (``Dofs``) by connectivity and element: a function of the topology only.
+DOFS: LruCache = LruCache(8)
+
+
+def dofs(mesh, elem):
+    """The cached skfem ``Dofs`` of ``elem`` on ``mesh``'s topology (its element_dofs, N, facet DOFs)."""
+    from skfem.assembly import Dofs
+
+    return DOFS.get((array_key(mesh.t), type(elem).__name__), lambda: Dofs(mesh, elem))
 
 
 def cell_values(mesh, elem, element_dofs: np.ndarray, n_dofs: int, intorder: int | None = None,
@@ -165,7 +177,7 @@ def cell_values(mesh, elem, element_dofs: np.ndarray, n_dofs: int, intorder: int
     a ``CellBasis``; ``element_dofs`` (nb, nel) and ``n_dofs`` are the topology's numbering.
     """
     if quadrature is None:
-        quadrature = _quadrature(mesh.refdom, intorder)
+        quadrature = quadrature_rule(mesh.refdom, intorder)
     ref = cell_reference(mesh, elem, quadrature, element_dofs, n_dofs)
     _, det, inv = jacobians(mesh.p, mesh.t, ref.geo_dn)
     grads = np.einsum("ijeq,aiq->ajeq", inv, ref.dphi)  # grad phi_a = J^-T dphi_a
@@ -185,9 +197,7 @@ class Numbering:
     """
 
     def __init__(self, mesh, elem):
-        from skfem.assembly import Dofs
-
-        self.dofs = Dofs(mesh, elem)
+        self.dofs = dofs(mesh, elem)
         self.N = self.dofs.N
         self.element_dofs = self.dofs.element_dofs
         vel = mesh.elem()

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from .cache import LruCache, array_key
-from .cells import gathered_jacobians
+from .cells import dofs, gathered_jacobians, quadrature_rule
 from .errors import FemError
 
 #: Facet reference data by mesh connectivity, facets, element and quadrature order.
@@ -96,7 +96,7 @@ def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetRef
     if find.ndim != 1 or (find.size and (find.min() < 0 or find.max() >= mesh.facets.shape[1])):
         raise FemError(f"facets = array of shape {find.shape}: allowed facet indices 0..{mesh.facets.shape[1] - 1}")
     tind = mesh.f2t[0, find]  # skfem's side 0 parent
-    x_ref, w = _quadrature(mesh.brefdom, intorder)
+    x_ref, w = quadrature_rule(mesh.brefdom, intorder)
     nref_all = mesh.elem.refdom.normals  # (n_faces_of_element, dim)
     local = np.argmax(mesh.t2f[:, tind] == find[None, :], axis=0)
     n_ref = nref_all[local].T.copy()
@@ -107,24 +107,8 @@ def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetRef
     gn, gdn = zip(*(vel.lbasis(y, k) for k in range(mesh.t.shape[0])))
     phi = np.stack([np.broadcast_to(elem.lbasis(y, a)[0], y.shape[1:]) for a in range(elem.doflocs.shape[0])])
     return FacetReference(find=find, tind=tind, X=x_ref, W=w, Y=y, n_ref=n_ref, phi=phi,
-                          element_dofs=_element_dofs(mesh, elem)[:, tind], nodes=mesh.t[:, tind], geo_n=np.stack(gn),
+                          element_dofs=dofs(mesh, elem).element_dofs[:, tind], nodes=mesh.t[:, tind], geo_n=np.stack(gn),
                           geo_dn=np.stack(gdn), area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None])
-
-
-def _quadrature(refdom, intorder: int) -> tuple[np.ndarray, np.ndarray]:
-    from skfem.quadrature import get_quadrature
-
-    return get_quadrature(refdom, intorder)
-
-
-#: skfem's DOF numbering (``Dofs(mesh, elem).element_dofs``) by connectivity and element.
-ELEMENT_DOFS: LruCache[np.ndarray] = LruCache(8)
-
-
-def _element_dofs(mesh, elem) -> np.ndarray:
-    from skfem.assembly import Dofs
-
-    return ELEMENT_DOFS.get((array_key(mesh.t), type(elem).__name__), lambda: Dofs(mesh, elem).element_dofs)
 
 
 def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.ndarray):

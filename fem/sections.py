@@ -30,16 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 from skfem import MeshHex
 
-from .cache import LruCache, array_key
-from .cells import Numbering, cell_values
+from .cells import cell_values, dofs
 from .elements import element_spec
 from .errors import FemError
 from .material import Material
 from .recovery import cauchy_stress, displacement_gradient, von_mises
 
 _GX, _GW = np.polynomial.legendre.leggauss(4)
-#: skfem's DOF numbering (as ``fem.solve``'s) per mesh topology and element.
-_NUMBERINGS: LruCache = LruCache(4)
 _ZETA = 0.5 * (_GX + 1.0)
 _WZ = 0.5 * _GW
 
@@ -145,7 +142,7 @@ def _linearise(flight_mesh, result, material: Material, element: str, el: np.nda
         return ColumnStress(empty, empty, empty, empty, empty, empty, np.empty((2, 0), int), el)
     pts = np.vstack([np.full(_ZETA.size, xi_eta[0]), np.full(_ZETA.size, xi_eta[1]), _ZETA])
     elem = spec.make()
-    num = _NUMBERINGS.get((array_key(mesh.t), spec.name), lambda: Numbering(mesh, elem))
+    num = dofs(mesh, elem)  # the topology's numbering (element_dofs, N), cached
     cells = el.ravel()
     # the line's points on every element (one vectorised pass; the reference data cached per topology)
     cv = cell_values(mesh, elem, num.element_dofs, num.N, quadrature=(pts, _WZ))
