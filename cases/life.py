@@ -30,11 +30,15 @@ solve at the trip. The structure is solved only where it can change the answer
 (``cases.screening``, ``life.screening``): at the start, at every trip, at the end, and at
 the steps where a bound on the demands (stress ~ t^-2, deflection ~ t^-3 from the last
 solve; the peak away from the weld over the region of the thinner root; with ``jam.enabled`` the
-jam scene's stresses, solved together with the operating scene's) lets a structural margin
-reach zero (the step's start is solved too where one does trip); a solve that breaks that bound
-sends the loop back to its last solved step, solving every step from there (``on_step`` then
-sees those steps again);
-``LifePrediction.solves`` says how many ran and why. The governing criterion is
+jam scene's stresses) lets a structural margin reach zero (the step's start is solved too where
+one does trip). With the jam scene each scene is solved only where its own margins need it: a
+step, and a structural trip's root finding, solve only the scene whose margin could trip (the
+other keeps its latest solve's values, ``Snapshot.solved_in``); the start, every geometric trip
+and the end solve both (the jam scene's zeros are exact where the lump passes the gap). A solve
+that breaks its scene's bound sends the loop back to the latest step that began with that scene
+solved, solving every scene at every step from there (``on_step`` then sees those steps again);
+``LifePrediction.solves`` says how many evaluations ran and why, ``scene_solves`` how many
+solves of each scene. The governing criterion is
 the first to trip. The loop goes on, for the other criteria, until every criterion has
 tripped, the edge has receded past its limit (the flight no longer carries the bulk, so
 the model's premise ends), the wear has stopped everywhere, the flight can no longer be
@@ -137,52 +141,68 @@ class LifeRun:
         self.tol_s = case["life.tolerance_hours"] * SECONDS_PER_HOUR
         self.horizon_s = case["life.max_hours"] * SECONDS_PER_HOUR
         self.dt_prev = math.inf
-        # cases.screening: solve the structure only where a margin could trip (outputs need every step);
-        # with the jam scene both scenes are solved together, where a margin of either could trip
+        # cases.screening: solve the structure only where a margin could trip (outputs need every step),
+        # and of the two scenes with ``jam.enabled`` only the one whose margin could
         self.screen = case["life.screening"] and not keep_fields
+        self.scenes = ("operating",) + (("jam",) if jam_model is not None else ())
         self.solves = dict.fromkeys(screening.REASONS, 0)
+        self.operating_solves = 0  # evaluations that solved the operating scene
         self.jam_solves = 0  # evaluations that solved the jam scene (not those where the lump passes the gap)
-        self.ref: Snapshot | None = None  # the latest solved snapshot
+        self.refs: dict[str, Snapshot] = {}  # per scene, its latest solved snapshot
         self.floor_m = getattr(model, "floor_m", 0.0)
-        self.checkpoint: tuple | None = None  # where a rewind restarts (the latest step that began solved)
+        self.checkpoints: dict[str, tuple] = {}  # per scene, where a rewind restarts (cases.screening)
         self.state = state
         self.snap = self.evaluate(state, "start", "start")
         self.history = [self.snap]
         self.trips: dict[str, float] = {n: self.snap.hours for n in self.active if self.snap.margins[n] <= 0.0}
 
     # -------------------------------------------------------- snapshots
-    def evaluate(self, st: ThicknessState, kind: str = "step", why: str = "root finding") -> Snapshot:
-        """The structure and every margin on the wear state ``st`` (``why``: cases.screening.REASONS)."""
-        s = self.model.evaluate(self.radius_m, st.thickness_left_m, keep_fields=self.keep_fields)
-        self.evaluations += 1
-        self.solves[why] += 1
-        for k, v in s.seconds.items():
-            self.seconds[k] = self.seconds.get(k, 0.0) + v
-        js = None
-        if self.jam_model is not None:
+    def evaluate(self, st: ThicknessState, kind: str = "step", why: str = "root finding",
+                 scenes: tuple[str, ...] | None = None, base: Snapshot | None = None) -> Snapshot:
+        """The structure and every margin on the wear state ``st`` (``why``: cases.screening.REASONS):
+        the ``scenes`` solved (default every active one), each other scene's values carried from
+        ``base`` (default: that scene's latest solve)."""
+        if scenes is None or not self.screen or self.solves["bound violated"]:
+            scenes = self.scenes  # the full loop, and every step after a broken bound: every scene
+        s = js = None
+        if "operating" in scenes:
+            s = self.model.evaluate(self.radius_m, st.thickness_left_m, keep_fields=self.keep_fields)
+            self.operating_solves += 1
+            for k, v in s.seconds.items():
+                self.seconds[k] = self.seconds.get(k, 0.0) + v
+        if "jam" in scenes and self.jam_model is not None:
             tj = time.perf_counter()
             js = self.jam_model.evaluate(self.radius_m, st.thickness_left_m, keep_fields=self.keep_fields)
             self.seconds["jam"] += time.perf_counter() - tj
             self.jam_solves += js.patch is not None
-        out = self._snapshot(st, s, kind, jam=js)
-        ref = self.ref
-        if ref is not None and out.hours < ref.hours:  # a trip behind the latest solve: the bound runs forward only
-            return out
-        if self.screen and ref is not None and not self.solves["bound violated"] and not self._bound_holds(ref, out):
-            self.solves[why] -= 1  # counted as the violation (the counts add up to the evaluations)
-            self.solves["bound violated"] += 1  # from here on every step is solved
-            raise _BoundViolated  # back to the last solved step (a trip the bound hid is located again)
-        self.ref = out
+        self.evaluations += 1
+        self.solves[why] += 1
+        src = {sc: base or self.refs[sc] for sc in self.scenes if sc not in scenes}
+        here = {sc: b.solved_in(sc) and b.hours == st.time_s / SECONDS_PER_HOUR for sc, b in src.items()}
+        out = self._snapshot(st, s if s is not None else src["operating"].structure, kind,
+                             solved=s is not None or here.get("operating", False),
+                             jam=js if js is not None else (src["jam"].jam if "jam" in src else None),
+                             jam_solved=js is not None or here.get("jam", False))
+        # a trip behind a scene's latest solve neither checks its bound nor replaces it (the bound runs forward)
+        ahead = [sc for sc in scenes if sc not in self.refs or out.hours >= self.refs[sc].hours]
+        if self.screen and not self.solves["bound violated"]:
+            broken = tuple(sc for sc in ahead if sc in self.refs and not self._bound_holds(sc, self.refs[sc], out))
+            if broken:
+                self.solves[why] -= 1  # counted as the violation (the counts add up to the evaluations)
+                self.solves["bound violated"] += 1  # from here on every step is solved
+                raise _BoundViolated(broken)  # back to a solved step (a trip the bound hid is located again)
+        self.refs.update(dict.fromkeys(ahead, out))
         return out
 
-    def _bound_holds(self, ref: Snapshot, out: Snapshot) -> bool:
-        """Whether the solve ``out`` respects the screening bounds from ``ref`` (both scenes)."""
-        if not screening.bound_holds(ref.reference(), out.reference(), self.floor_m, self.radius_m):
-            return False
-        return out.jam is None or screening.jam_bound_holds(ref.jam, ref.thickness_m, out.jam, out.thickness_m,
-                                                            self.jam_model.floor_m, self.radius_m)
+    def _bound_holds(self, scene: str, ref: Snapshot, out: Snapshot) -> bool:
+        """Whether the solve ``out`` of ``scene`` respects its screening bound from ``ref``."""
+        if scene == "operating":
+            return screening.bound_holds(ref.reference(), out.reference(), self.floor_m, self.radius_m)
+        return screening.jam_bound_holds(ref.jam, ref.thickness_m, out.jam, out.thickness_m, self.jam_model.floor_m,
+                                         self.radius_m)
 
-    def _snapshot(self, st: ThicknessState, s: Structure, kind: str, solved: bool = True, jam=None) -> Snapshot:
+    def _snapshot(self, st: ThicknessState, s: Structure, kind: str, solved: bool = True, jam=None,
+                  jam_solved: bool = True) -> Snapshot:
         t_left = st.thickness_left_m
         r_eff = st.effective_outer_radius_m
         m = margins(self.limits, self.limits.thickness_used(self.nominal_m, t_left), r_eff, self.outer_radius_m,
@@ -191,22 +211,29 @@ class LifeRun:
             m.update(jam_margins(self.limits, jam.patch_stress_pa, jam.weld_stress_pa))
         return Snapshot(hours=st.time_s / SECONDS_PER_HOUR, thickness_m=t_left, depth_m=st.depth_m.copy(),
                         hardfacing_left_m=st.hardfacing_left_m, min_thickness_m=float(t_left.min()),
-                        effective_outer_radius_m=r_eff, structure=s, margins=m, kind=kind, jam=jam, solved=solved)
+                        effective_outer_radius_m=r_eff, structure=s, margins=m, kind=kind, jam=jam, solved=solved,
+                        jam_solved=jam_solved and jam is not None)
 
-    def carried(self, st: ThicknessState, kind: str = "step", jam=None) -> Snapshot:
-        """The wear state ``st`` with the structure (both scenes) of the latest solve (``solved`` False;
-        ``jam``: the jam scene's exact state instead, where the lump passes the gap)."""
-        return self._snapshot(st, self.ref.structure, kind, solved=False, jam=jam or self.ref.jam)
+    def carried(self, st: ThicknessState, kind: str = "step", jam=None, keep: Snapshot | None = None) -> Snapshot:
+        """The wear state ``st`` with each scene's values from its latest solve (``solved`` False; ``jam``:
+        the jam scene's exact state instead, where the lump passes the gap; ``keep``: a snapshot of
+        ``st`` whose solved scenes are kept)."""
+        op = keep if keep is not None and keep.solved else self.refs["operating"]
+        jam_solved = keep is not None and keep.jam_solved
+        if jam is None and self.jam_model is not None:
+            jam = keep.jam if jam_solved or (keep is not None and keep.jam.patch is None) else self.refs["jam"].jam
+        return self._snapshot(st, op.structure, kind, solved=op is keep, jam=jam, jam_solved=jam_solved)
 
     def bound_margins(self, st: ThicknessState, patch=None) -> dict:
-        """Every margin of ``st`` with the structural demands at their bound from the latest solve
-        (the jam scene's with the lump's ``patch`` at ``st``, ``cases.jam.JamModel.prepare``)."""
-        ref = self.ref
+        """Every margin of ``st`` with the structural demands at their bound from each scene's latest
+        solve (the jam scene's with the lump's ``patch`` at ``st``, ``cases.jam.JamModel.prepare``)."""
+        ref = self.refs["operating"]
         bounded = screening.bounds(ref.reference(), st.thickness_left_m, self.floor_m, self.radius_m)
         jam = None
         if self.jam_model is not None:
-            jam = replace(ref.jam, patch=patch, **screening.jam_bounds(
-                ref.jam, ref.thickness_m, patch, st.thickness_left_m, self.jam_model.floor_m, self.radius_m))
+            rj = self.refs["jam"]
+            jam = replace(rj.jam, patch=patch, **screening.jam_bounds(
+                rj.jam, rj.thickness_m, patch, st.thickness_left_m, self.jam_model.floor_m, self.radius_m))
         return self._snapshot(st, replace(ref.structure, **bounded), "step", jam=jam).margins
 
     # -------------------------------------------------------- stepping
@@ -227,25 +254,32 @@ class LifeRun:
                         on_step(self.snap)
                 self.confirm_end()
                 return stop
-            except _BoundViolated:
-                self.rewind()
+            except _BoundViolated as broken:
+                self.rewind(broken.scenes)
 
-    def rewind(self) -> None:
-        """Back to the latest step that began solved (``checkpoint``; cases.screening)."""
-        self.state, self.snap, n_kept, self.trips, self.dt_prev, self.horizon_s = self.checkpoint
+    def rewind(self, scenes: tuple[str, ...]) -> None:
+        """Back to the earliest of the ``scenes``' checkpoints: the latest step that began with that
+        scene solved (``checkpoints``; cases.screening), each scene's latest solve as it was then."""
+        cp = min((self.checkpoints[sc] for sc in scenes), key=lambda c: c[0].time_s)
+        self.state, self.snap, n_kept, trips, self.dt_prev, self.horizon_s, refs = cp
+        self.trips, self.refs = dict(trips), dict(refs)
         del self.history[n_kept:]
-        self.ref = self.snap
 
     def confirm_end(self) -> None:
-        """A solve at the state the run stopped at (always ``history[-1]``) if it has none."""
-        if not self.history[-1].solved:
-            self.snap = self.history[-1] = self.evaluate(self.state, self.history[-1].kind, "end")
+        """A solve at the state the run stopped at (always ``history[-1]``) of every scene it has none
+        of (the jam scene's values are exact where the lump passes the gap)."""
+        last = self.history[-1]
+        missing = tuple(sc for sc in self.scenes
+                        if not last.solved_in(sc) and not (sc == "jam" and last.jam.patch is None))
+        if missing:
+            self.snap = self.history[-1] = self.evaluate(self.state, last.kind, "end", scenes=missing, base=last)
 
     def step(self) -> str | None:
         """One wear step and the trips inside it; the reason to stop instead, if any."""
-        if self.snap.solved:  # where a rewind restarts (cases.screening)
-            self.checkpoint = (self.state, self.snap, len(self.history), dict(self.trips), self.dt_prev,
-                               self.horizon_s)
+        for sc in self.scenes:  # where a rewind after a broken bound of that scene restarts (cases.screening)
+            if self.snap.solved_in(sc):
+                self.checkpoints[sc] = (self.state, self.snap, len(self.history), dict(self.trips), self.dt_prev,
+                                        self.horizon_s, dict(self.refs))
         if "edge_recession" in self.trips:
             # past the recession limit the bulk slips back past the flight: the load and
             # wear model (a flight carrying the bulk) no longer describes the machine
@@ -264,8 +298,8 @@ class LifeRun:
         except mesh.MeshError as exc:  # a flight worn too far to mesh ends the run
             return f"the worn flight can no longer be meshed ({exc})"
         found = self.locate_trips(new)
-        if found and not new.solved:  # carry the values of the latest solve (the trip's) to the step
-            new = self.carried(new_state)
+        if found and not all(new.solved_in(sc) for sc in self.scenes):
+            new = self.carried(new_state, keep=new)  # a scene not solved here: its latest solve's (a trip's) values
         # a trip located at the step's own end (a wear event ends the step there) is that step:
         # one history entry per time, so history.csv, the .vtu files and the pvd times agree
         kept = [s for s in sorted(found, key=lambda s: s.hours) if s is not new]
@@ -296,22 +330,28 @@ class LifeRun:
         return min(dt, self.horizon_s - self.state.time_s)
 
     def next_snapshot(self, new_state: ThicknessState) -> Snapshot:
-        """The snapshot at the end of a step: solved where a structural margin could trip in the
-        step (and where one does, the step's start too, so a trip is bracketed by solves), else
-        the wear state with the latest solve's structure (cases.screening)."""
+        """The snapshot at the end of a step: each scene solved where one of its structural margins
+        could trip in the step (and where one does, the step's start too, so a trip is bracketed by
+        solves), else the wear state with that scene's latest solve (cases.screening)."""
         if not self.screen or self.solves["bound violated"]:
             return self.evaluate(new_state, why="margin could trip" if self.screen else "every step")
         self.model.prepare(self.radius_m, new_state.thickness_left_m)  # the mesh still follows every step
         patch = None if self.jam_model is None else self.jam_model.prepare(self.radius_m, new_state.thickness_left_m)
         open_criteria = [n for n in self.active if n not in self.trips]
-        if not screening.may_trip(self.bound_margins(new_state, patch), open_criteria):
-            passing = self.jam_model is not None and patch is None  # no load: the jam scene's zeros are exact
-            return self.carried(new_state, jam=self.jam_model.passing() if passing else None)
-        end = self.evaluate(new_state, why="margin could trip")
-        if not self.snap.solved and any(end.margins[n] <= 0.0 for n in open_criteria if n not in screening.GEOMETRIC):
-            # a structural trip in the step: its start solved too, so the root finding starts from
-            # solved margins at both ends (as the full loop's); no trip, no solve there
-            self.snap = self.history[-1] = self.evaluate(self.state, self.snap.kind, "margin could trip")
+        bounded = self.bound_margins(new_state, patch)
+        want = tuple(sc for sc in self.scenes if screening.may_trip(bounded, [n for n in open_criteria if SCENE[n] == sc]))
+        passing = self.jam_model is not None and patch is None  # no load: the jam scene's zeros are exact
+        carried = self.carried(new_state, jam=self.jam_model.passing() if passing else None)
+        if not want:
+            return carried
+        end = self.evaluate(new_state, why="margin could trip", scenes=want, base=carried)
+        redo = tuple(sc for sc in want if not self.snap.solved_in(sc) and any(
+            end.margins[n] <= 0.0 for n in open_criteria if SCENE[n] == sc and n not in screening.GEOMETRIC))
+        if redo:
+            # a structural trip in the step: its start solved too (that scene), so the root finding starts
+            # from solved margins at both ends (as the full loop's); no trip, no solve there
+            self.snap = self.history[-1] = self.evaluate(self.state, self.snap.kind, "margin could trip", scenes=redo,
+                                                         base=self.snap)
         return end
 
     # -------------------------------------------------------- trip finding
@@ -340,9 +380,14 @@ class LifeRun:
         if name in screening.GEOMETRIC:
             root = t_b if b.margins[name] == 0.0 else screening.bisect(trials.geometric_margin, t_a, t_b,
                                                                        self.tol_s * screening.GEOMETRIC_XTOL)
-            if root == t_b and b.solved:  # the step's end, solved already: that solve confirms the trip
+            # a solve of every scene confirms it (and checks each scene's bound); at the step's end, of
+            # those not solved there already
+            at_end = root == t_b
+            missing = tuple(sc for sc in self.scenes if not (at_end and b.solved_in(sc)))
+            if not missing:
                 return root, replace(b, kind=trials.kind)
-            return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation")
+            return root, self.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation",
+                                       scenes=missing, base=b if at_end else None)
         # a bracketed root finder needs f(a) > 0 >= f(b): the two step snapshots give both ends
         # for free (wear.roots.bracketed_root: no scipy.optimize import, ~0.2 s of a cold start)
         root = t_b if b.margins[name] == 0.0 else bracketed_root(trials.linearised, t_a, t_b, self.tol_s,
@@ -374,12 +419,17 @@ class LifeRun:
                                   "model": jam.choice.label, "dofs": history[0].jam.dofs,
                                   **jam.setup.summary(case["flight.outer_radius_m"])},
                               solves={k: v for k, v in self.solves.items() if v},
-                              scene_solves={"operating": self.evaluations, **({} if jam is None else
-                                                                                 {"jam": self.jam_solves})})
+                              scene_solves={"operating": self.operating_solves, **({} if jam is None else
+                                                                                      {"jam": self.jam_solves})})
 
 
 class _BoundViolated(Exception):
-    """A solve broke the screening bound (``cases.screening``): the run goes back to its last solved step."""
+    """A solve broke the screening bound of ``scenes`` (``cases.screening``): the run goes back to a
+    step that began with them solved."""
+
+    def __init__(self, scenes: tuple[str, ...]):
+        super().__init__(scenes)
+        self.scenes = scenes
 
 
 #: Largest change of any margin that has not tripped yet, per step.
@@ -401,9 +451,10 @@ def _step_bound(case: Case, limits: Limits, fastest_rate: float, history: list, 
     bounds = [dt_prev * STEP_GROWTH,
               case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_rate]
     steps = [s for s in history if s.kind in ("step", "start")]
-    solved = [s for s in steps if s.solved]  # a structural margin's trend: from solves, not from its bound
     for name in steps[-1].margins:  # every criterion of the active scenes
-        pair = solved if name in screening.DEMANDS or name in screening.JAM_DEMANDS else steps
+        # a structural margin's trend: from its scene's solves, not from its bound
+        structural = name in screening.DEMANDS or name in screening.JAM_DEMANDS
+        pair = [s for s in steps if s.solved_in(SCENE[name])] if structural else steps
         if name in trips or len(pair) < 2:
             continue
         a, b = pair[-2], pair[-1]
@@ -430,8 +481,9 @@ class _Trials:
         return self.run.carried(self.state(t_s)).margins[self.name]
 
     def snapshot(self, t_s: float) -> Snapshot:
-        if t_s not in self.solved:
-            self.solved[t_s] = self.run.evaluate(self.state(t_s), kind=self.kind)
+        if t_s not in self.solved:  # the trip's scene solved, the other's values the step start's
+            self.solved[t_s] = self.run.evaluate(self.state(t_s), kind=self.kind, scenes=(SCENE[self.name],),
+                                                 base=self.run.snap)
         return self.solved[t_s]
 
     def margin(self, t_s: float) -> float:

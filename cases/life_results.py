@@ -94,7 +94,8 @@ class Snapshot:
     margins: dict
     kind: str = "step"                # "step", "start" or "trip:<criterion>"
     jam: object = None                # cases.jam.JamStructure of the jam scene (None: scene off)
-    solved: bool = True               # False: no solve here (cases.screening); ``structure`` is the last solve's
+    solved: bool = True               # False: no operating solve here (cases.screening); ``structure`` is the last one's
+    jam_solved: bool = True           # False: no jam solve here; ``jam`` is the last one's (or the lump passes)
 
     # the structural model's results, read through (Snapshot keeps their names)
     tip_deflection_m = _structural("tip_deflection_m")
@@ -102,6 +103,10 @@ class Snapshot:
     max_von_mises_pa = _structural("max_von_mises_pa")
     peak_away_from_weld_pa = _structural("peak_away_from_weld_pa")
     fields = _structural("fields")  # (FlightMesh, StressResult) when kept for export, else None
+
+    def solved_in(self, scene: str) -> bool:
+        """Whether the scene (``SCENE``'s values) was solved at this state, not carried from an earlier solve."""
+        return self.solved if scene == "operating" else self.jam_solved
 
     def reference(self) -> dict:
         """What ``cases.screening`` reads of a solved state: the structure's values and ``thickness_m``."""

@@ -27,8 +27,8 @@ deflection) change only because the flight gets thinner. The bound used here:
 - **monotone in time**: wear only removes material, so within a step every radius only
   thins and ``rho`` at the step's end bounds every state inside the step.
 
-- **jam** (``cases.jam``, with ``jam.enabled``; both scenes are solved together, where a margin of
-  either could trip). The lump's patch at a state is geometric (the worn edge, the overhang
+- **jam** (``cases.jam``, with ``jam.enabled``; each scene is solved where a margin of its own could
+  trip, both at the start, at a geometric trip and at the end: ``cases.life``). The lump's patch at a state is geometric (the worn edge, the overhang
   w = d - gap, ``JamModel.prepare`` without a solve), its load the circumferential force
   T_lim / r_c. From the solved jam state (patch P_ref, weld W_ref; patch radius r_c,ref, width
   w_ref), :func:`jam_bounds`:

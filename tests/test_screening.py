@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from cases import load_case, screening
-from cases.life import predict_life
+from cases.life import SCENE, predict_life
 from fem import annular_plate, Material
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,10 +38,19 @@ def _same_life(case, full, screened):
         if c.trip_hours is not None:
             assert abs(s.trip_hours - c.trip_hours) <= tol, n
     assert screened.stop_reason == full.stop_reason
-    # every trip and the end are confirmed by a solve
-    assert all(s.solved for s in screened.history if s.kind.startswith("trip:") or s.kind == "start")
-    assert screened.history[-1].solved
+    # the start is solved in every scene, every trip by a solve of its criterion's scene (a geometric
+    # trip by the operating scene's), the end in every scene (the jam's zeros exact where the lump passes)
+    scenes = tuple(screened.scene_solves)
+    start, end = screened.history[0], screened.history[-1]
+    assert all(start.solved_in(sc) for sc in scenes)
+    for s in screened.history:
+        if s.kind.startswith("trip:"):
+            assert s.solved_in(SCENE[s.kind[len("trip:"):]]), s.kind
+    assert all(end.solved_in(sc) or (sc == "jam" and end.jam.patch is None) for sc in scenes)
     assert screened.evaluations == sum(screened.solves.values())
+    # the full loop solves every scene at every evaluation; the screened one each scene only where needed
+    assert all(full.scene_solves[sc] == full.evaluations or sc == "jam" for sc in scenes)
+    assert all(screened.scene_solves[sc] <= screened.evaluations for sc in scenes)
 
 
 @pytest.mark.parametrize("name", ["lx200.toml", "lx200_hardfaced.toml"])

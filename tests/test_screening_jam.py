@@ -51,6 +51,11 @@ def test_screened_jam_life_equals_the_full_loop(full_loops, kinematics):
     assert full.scene_solves["operating"] == full.evaluations
     # every jam solve found its demands within the bound of the solve before it
     assert "bound violated" not in screened.solves
+    # each scene is solved only where its own margins need it: the operating scene no more often than
+    # in the same life without the jam scene (the jam's steps and root finding carry its values)
+    alone = predict_life(case.with_overrides({"jam.enabled": False}))
+    assert screened.scene_solves["operating"] <= alone.evaluations < screened.evaluations
+    assert screened.scene_solves["jam"] < screened.evaluations
 
 
 @pytest.mark.slow

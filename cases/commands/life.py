@@ -190,8 +190,9 @@ def _print(pred, out_dir) -> None:
     print("seconds: " + ", ".join(f"{k} {v:.3f}" for k, v in sec.items())
           + f"; {pred.evaluations} structural evaluations"
           + (" (" + ", ".join(f"{k} {v}" for k, v in pred.solves.items()) + ")" if pred.solves else "")
-          + (f", the jam scene solved at {pred.scene_solves['jam']} (the lump passes the gap at the others)"
-             if "jam" in pred.scene_solves else "")
+          + (f", the operating scene solved at {pred.scene_solves['operating']}, the jam scene at "
+             f"{pred.scene_solves['jam']} (each only where its margins could trip; a lump that passes the gap "
+             f"needs no solve)" if "jam" in pred.scene_solves else "")
           + f"; stopped: {pred.stop_reason}")
     if out_dir is not None:
         print(f"results in {out_dir}/")
