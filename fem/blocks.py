@@ -55,16 +55,32 @@ def node_pattern(rows: np.ndarray, cols: np.ndarray, n: int) -> tuple[NodePatter
 
     Pairs already in strictly increasing order (the blocks K keeps of an open model, renumbered
     by a monotone node map) are their own pattern: no sort (the reduction of the cold 137.6k-DOF
-    open turn, 2.3M kept blocks: 0.20 s -> 0.11-0.13 s, measured in fresh processes)."""
+    open turn, 2.3M kept blocks: 0.20 s -> 0.11-0.13 s, measured in fresh processes). Others are
+    sorted by :func:`sorted_unique`."""
     key = rows.astype(np.int64) * n + cols
     if key.size and bool(np.all(key[1:] > key[:-1])):
         uniq, pos = key, np.arange(key.size)
     else:
-        uniq, pos = np.unique(key, return_inverse=True)
+        uniq, pos = sorted_unique(key)
     r = uniq // n
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(r, minlength=n), out=indptr[1:])
     return NodePattern(n, indptr, (uniq - r * n)), pos.reshape(-1)
+
+
+def sorted_unique(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(key, return_inverse=True)`` by a stable argsort (numpy's timsort, which merges
+    the sorted runs the keys come in: :func:`element_pattern`'s one run per element) instead of
+    np.unique's quicksort. Measured on the jam scene's open turn (640 HexS2 elements, 256k pairs,
+    docs/benchmarks.md 2026-12-18): 0.0065 s against np.unique's 0.011 s for the element pattern."""
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.empty(ks.size, dtype=bool)
+    new[:1] = True
+    np.not_equal(ks[1:], ks[:-1], out=new[1:])
+    inverse = np.empty(ks.size, dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return ks[new], inverse
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,13 +121,21 @@ def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int) -> np.ndarray:
 
 def element_pattern(node_dofs: np.ndarray, n_nodes: int) -> BlockPattern:
     """The :class:`BlockPattern` of elements with nodes ``node_dofs`` (nel, nb), 3 components each:
-    nb^2 node pairs per element are sorted, not (3 nb)^2 scalar pairs."""
+    nb^2 node pairs per element are sorted, not (3 nb)^2 scalar pairs. Each element's nodes are
+    put in increasing order first, so that its nb^2 pairs are one sorted run of keys
+    (:func:`sorted_unique` merges nel runs); the positions are then taken back to the element's
+    own node order."""
     nel, nb = node_dofs.shape
-    rows = np.repeat(node_dofs, nb, axis=1).ravel()
-    cols = np.tile(node_dofs, (1, nb)).ravel()
+    perm = np.argsort(node_dofs, axis=1)
+    nodes = np.take_along_axis(node_dofs, perm, axis=1)
+    rows = np.repeat(nodes, nb, axis=1).ravel()
+    cols = np.tile(nodes, (1, nb)).ravel()
     npat, pos = node_pattern(rows, cols, n_nodes)
+    back = np.argsort(perm, axis=1)  # the sorted place of each of the element's own nodes
+    e = np.arange(nel)[:, None, None]
+    pos = pos.reshape(nel, nb, nb)[e, back[:, :, None], back[:, None, :]]
     idx_t = np.int32 if npat.nnz < 2**31 else np.int64
-    return BlockPattern(npat, pos.astype(idx_t).reshape(nel, nb, nb))
+    return BlockPattern(npat, pos.astype(idx_t))
 
 
 @dataclass(frozen=True, eq=False)

@@ -112,3 +112,30 @@ def test_node_pattern_of_sorted_pairs_is_the_sorted_case_of_np_unique():
     dense = np.zeros((50, 50), dtype=bool)
     dense[rows, cols] = True
     assert np.array_equal(np.diff(fast.indptr), dense.sum(axis=1))
+
+
+def test_sorted_unique_equals_np_unique():
+    rng = np.random.default_rng(4)
+    key = rng.integers(0, 300, 2000)
+    uniq, inv = blocks.sorted_unique(key)
+    ref, ref_inv = np.unique(key, return_inverse=True)
+    np.testing.assert_array_equal(uniq, ref)
+    np.testing.assert_array_equal(inv, ref_inv)
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
+def test_element_pattern_equals_np_unique_of_the_elements_node_pairs(name):
+    """The pattern from each element's nodes in increasing order (one sorted run per element) is
+    np.unique of the element node pairs in the elements' own order: the same CSR, and every
+    pair's block position (the former construction)."""
+    spec = ELEMENTS[name]
+    fm = _mesh(spec.mesh_kind, extent_deg=30.0, circumferential_elements=3)
+    b = Basis(fm.mesh, spec.make(), intorder=spec.intorder)
+    nodes = b.element_dofs.T
+    nel, nb = nodes.shape
+    got = blocks.element_pattern(nodes, b.N)
+    key = np.repeat(nodes, nb, axis=1).ravel().astype(np.int64) * b.N + np.tile(nodes, (1, nb)).ravel()
+    uniq, pos = np.unique(key, return_inverse=True)
+    np.testing.assert_array_equal(got.nodes.indices, uniq % b.N)
+    np.testing.assert_array_equal(np.diff(got.nodes.indptr), np.bincount(uniq // b.N, minlength=b.N))
+    np.testing.assert_array_equal(got.pos, pos.reshape(nel, nb, nb))
