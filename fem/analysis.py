@@ -158,8 +158,8 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     n = basis.N
     edofs = assembly.vector_dofs(basis.element_dofs)
     pat = blocks.element_pattern(basis.element_dofs.T, n)
-    shaft = basis.get_dofs(mesh.boundaries["shaft"]).all()
-    outer = basis.get_dofs(mesh.boundaries["outer"]).all()
+    shaft = _facet_dofs(basis, mesh.boundaries["shaft"])
+    outer = _facet_dofs(basis, mesh.boundaries["outer"])
     if ends == "open":
         mask = np.ones(3 * n, dtype=bool)
         mask[(3 * shaft[:, None] + np.arange(3)).ravel()] = False
@@ -169,8 +169,8 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
         for b in ("start", "end"):
             if b not in mesh.boundaries:
                 raise FemError(f"fem.ends = {ends!r}: mesh has no {b!r} boundary; allowed 'open' for this mesh")
-        start = basis.get_dofs(mesh.boundaries["start"]).all()
-        end = basis.get_dofs(mesh.boundaries["end"]).all()
+        start = _facet_dofs(basis, mesh.boundaries["start"])
+        end = _facet_dofs(basis, mesh.boundaries["end"])
         shift = underside_z(g, extent)
         size = float(np.ptp(mesh.p, axis=1).max())
         slaves = match_periodic(basis.doflocs, start, end, extent, shift, 1e-6 * size)
@@ -183,6 +183,12 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     shaft_elements = np.flatnonzero(sel.any(axis=0))
     return Topology(spec, ends, n, edofs, pat, t, free, shaft, outer, shaft_elements,
                     sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]), red)
+
+
+def _facet_dofs(basis, facets) -> np.ndarray:
+    """The sorted DOFs on ``facets``: ``fem.cells.Numbering.facet_dofs``, or a stock basis' ``get_dofs``."""
+    fast = getattr(basis, "facet_dofs", None)
+    return fast(facets) if fast is not None else basis.get_dofs(facets).all()
 
 
 def _angles(x: np.ndarray, start_rad: float, geometry: HelicoidGeometry, t_mid: float) -> np.ndarray:

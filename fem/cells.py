@@ -188,8 +188,8 @@ class Numbering:
     """skfem's DOF numbering of ``elem`` on ``mesh`` with the DOF locations, without a CellBasis.
 
     The part of a basis that ``fem.analysis.topology`` needs (``N``, ``element_dofs``,
-    ``doflocs``, ``get_dofs(facets)``): skfem's own ``Dofs`` object, and the DOF locations by
-    the mesh's geometric map at the element's reference DOF points (as
+    ``doflocs``, ``get_dofs(facets)``, :meth:`facet_dofs`): skfem's own ``Dofs`` object, and the
+    DOF locations by the mesh's geometric map at the element's reference DOF points (as
     :meth:`CellValues.doflocs`). Measured: a stock CellBasis for this, even at one quadrature
     point, was 7 ms of every cold topology (its mapping evaluations); this is a fraction of
     it (docs/benchmarks.md, "cold start"). Equal to the CellBasis' numbering, locations to
@@ -197,6 +197,7 @@ class Numbering:
     """
 
     def __init__(self, mesh, elem):
+        self.mesh, self.elem = mesh, elem
         self.dofs = dofs(mesh, elem)
         self.N = self.dofs.N
         self.element_dofs = self.dofs.element_dofs
@@ -209,3 +210,27 @@ class Numbering:
     def get_dofs(self, facets):
         """The DOFs on ``facets`` (facet indices), as skfem's ``Basis.get_dofs``."""
         return self.dofs.get_facet_dofs(np.asarray(facets), doflocs=self.doflocs)
+
+    def facet_dofs(self, facets) -> np.ndarray:
+        """The DOFs on ``facets`` (facet indices), sorted: ``get_dofs(facets).all()``, from each
+        facet's parent element (``mesh.f2t``, its local facet by ``mesh.t2f``) and the parent's
+        local DOFs on that facet (:func:`local_facet_dofs`). skfem's ``get_facet_dofs`` builds the
+        facet-to-edge map of the whole mesh first (``Mesh.f2e``, a ``np.unique`` over every
+        facet's edges): measured on the jam scene's cold open turn (shaft and outer edge, docs/benchmarks.md
+        2026-12-18) 0.007 s against 0.0022 s here, with the mesh's facets and their parents, which
+        the facet integrals build anyway."""
+        f = np.asarray(facets, dtype=np.int64)
+        parent = self.mesh.f2t[0, f]
+        local = np.argmax(self.mesh.t2f[:, parent] == f, axis=0)  # (nf,) the facet's place in its parent
+        on = local_facet_dofs(self.mesh, self.elem)[local]         # (nf, nb)
+        return np.unique(self.element_dofs[:, parent].T[on])
+
+
+def local_facet_dofs(mesh, elem) -> np.ndarray:
+    """(n_facets, nb) whether local DOF ``a`` of ``elem`` lies on local facet ``k`` of the reference
+    cell (the facets ``mesh.t2f`` numbers, ``mesh.refdom.facets``): its reference location on the
+    facet's plane (vertex, edge and facet DOFs of it; never an interior one)."""
+    vert = mesh.elem().doflocs[np.asarray(mesh.refdom.facets)]  # (nf, nvf, dim) reference vertices
+    normal = np.cross(vert[:, 1] - vert[:, 0], vert[:, 2] - vert[:, 0])
+    dist = np.einsum("kd,kad->ka", normal, elem.doflocs[None, :, :] - vert[:, :1, :])
+    return np.abs(dist) < 1e-12

@@ -141,3 +141,42 @@ def test_numbering_without_a_basis_equals_a_stock_basis(name):
     np.testing.assert_allclose(got.doflocs, b.doflocs, rtol=0, atol=1e-15)
     for f in ("shaft", "outer", "carrying"):
         np.testing.assert_array_equal(got.get_dofs(worn.boundaries[f]).all(), b.get_dofs(worn.boundaries[f]).all())
+
+
+@pytest.mark.parametrize("name,per_facet", [("HexS2", 8), ("Hex2", 9), ("TetP2", 6)])
+def test_facet_dofs_from_the_parents_equal_skfems_facet_dofs(name, per_facet):
+    """fem.cells.Numbering.facet_dofs (each facet's parent and its local DOFs on that facet) gives
+    skfem's ``get_facet_dofs(...).all()`` on every boundary; the local DOFs per facet are the
+    element's count (HexS2: 4 vertices + 4 edges; Hex2: + the facet's centre; TetP2: 3 + 3)."""
+    from fem.cells import Numbering, local_facet_dofs
+
+    spec = ELEMENTS[name]
+    _, worn = _morphed(spec.mesh_kind)
+    got = Numbering(worn, spec.make())
+    on = local_facet_dofs(worn, spec.make())
+    assert on.shape == (worn.t2f.shape[0], spec.make().doflocs.shape[0])
+    np.testing.assert_array_equal(on.sum(axis=1), per_facet)
+    for f in worn.boundaries:
+        np.testing.assert_array_equal(got.facet_dofs(worn.boundaries[f]),
+                                      Basis(worn, spec.make()).get_dofs(worn.boundaries[f]).all())
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
+def test_facet_bases_at_one_facet_of_each_kind_equal_every_facets_own(name):
+    """The facet reference evaluates the bases at one facet of each kind (the same parent-vertex
+    correspondence): bit for bit what skfem's lbasis gives at every facet's own points."""
+    from fem import facets
+
+    spec = ELEMENTS[name]
+    _, worn = _morphed(spec.mesh_kind)
+    elem, vel = spec.make(), worn.elem()
+    for f in ("carrying", "shaft", "outer", "start"):
+        facets.FACET_REFERENCES.clear()
+        ref = facets.facet_reference(worn, elem, worn.boundaries[f], spec.intorder)
+        y = ref.Y
+        for a in range(elem.doflocs.shape[0]):
+            np.testing.assert_array_equal(ref.phi[a], np.broadcast_to(elem.lbasis(y, a)[0], y.shape[1:]))
+        for k in range(worn.t.shape[0]):
+            n, dn = vel.lbasis(y, k)
+            np.testing.assert_array_equal(ref.geo_n[k], n)
+            np.testing.assert_array_equal(ref.geo_dn[k], dn)
