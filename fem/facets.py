@@ -102,18 +102,26 @@ def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetRef
     n_ref = nref_all[local].T.copy()
     # Y from the vertex correspondence is exact and independent of the geometry it was first
     # computed on, so every process gets the same bits (tests/test_fem_cells.py)
-    y, area = _exact_reference_points(mesh, find, tind, x_ref)
+    y, area, (first, back) = _exact_reference_points(mesh, find, tind, x_ref)
+    # facets that sit on their parents alike share their points Y: the bases are evaluated at one
+    # facet of each kind and copied to the others, the same numbers (skfem's lbasis is a Python
+    # call per basis function; measured on the jam scene's open turn, docs/benchmarks.md
+    # 2026-12-18: 320 carrying facets of 9 kinds 0.0066 -> 0.0027 s, 80 shaft facets 0.0037 -> 0.0020 s)
+    ys = y[:, first]
     vel = mesh.elem()
-    gn, gdn = zip(*(vel.lbasis(y, k) for k in range(mesh.t.shape[0])))
-    phi = np.stack([np.broadcast_to(elem.lbasis(y, a)[0], y.shape[1:]) for a in range(elem.doflocs.shape[0])])
-    return FacetReference(find=find, tind=tind, X=x_ref, W=w, Y=y, n_ref=n_ref, phi=phi,
-                          element_dofs=dofs(mesh, elem).element_dofs[:, tind], nodes=mesh.t[:, tind], geo_n=np.stack(gn),
-                          geo_dn=np.stack(gdn), area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None])
+    gn, gdn = zip(*(vel.lbasis(ys, k) for k in range(mesh.t.shape[0])))
+    phi = np.stack([np.broadcast_to(elem.lbasis(ys, a)[0], ys.shape[1:]) for a in range(elem.doflocs.shape[0])])
+    return FacetReference(find=find, tind=tind, X=x_ref, W=w, Y=y, n_ref=n_ref, phi=phi[:, back],
+                          element_dofs=dofs(mesh, elem).element_dofs[:, tind], nodes=mesh.t[:, tind],
+                          geo_n=np.stack(gn)[:, back], geo_dn=np.stack(gdn)[:, :, back],
+                          area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None])
 
 
 def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.ndarray):
-    """The facet quadrature points ``x_ref`` in their parents' reference coordinates, and the
-    area ratio |dY/ds x dY/dt| of the facet reference to the parent's reference face.
+    """The facet quadrature points ``x_ref`` in their parents' reference coordinates, the
+    area ratio |dY/ds x dY/dt| of the facet reference to the parent's reference face, and the
+    facets' kinds (first, back): ``first`` one facet of each set of facets whose nodes are the
+    same local vertices of their parents (the same points Y), ``back`` each facet's kind.
 
     The facet's reference map (skfem: bilinear ``ElementQuad1`` on a hexahedron's face,
     affine on a tetrahedron's, over the facet's nodes in ``mesh.facets`` order) sends each
@@ -132,7 +140,9 @@ def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.
     y = np.einsum("kfd,kq->dfq", xi, n)
     ds = np.einsum("kfd,kq->dfq", xi, dn[:, 0])
     dt = np.einsum("kfd,kq->dfq", xi, dn[:, 1])
-    return y, np.linalg.norm(np.cross(ds, dt, axis=0), axis=0)
+    code = (loc * par.shape[0] ** np.arange(loc.shape[0])[:, None]).sum(axis=0)
+    _, first, back = np.unique(code, return_index=True, return_inverse=True)
+    return y, np.linalg.norm(np.cross(ds, dt, axis=0), axis=0), (first, back.reshape(-1))
 
 
 def facet_values(mesh, elem, facets, intorder: int) -> FacetValues:
