@@ -101,6 +101,7 @@ class Topology:
     shaft_local: np.ndarray     # (n_shaft_elements, nb) bool: local DOF on the shaft
     shaft_facets: np.ndarray
     reduction: blocks.Reduction | None = None  # K_r = T^T K T (or K[free][:, free]) on node blocks
+    upper: blocks.UpperScatter | None = None    # open ends: K_r's upper block triangle from the element blocks
 
     @property
     def element_dofs(self) -> np.ndarray:
@@ -182,7 +183,8 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     sel = on_shaft[basis.element_dofs]  # (nb, nel)
     shaft_elements = np.flatnonzero(sel.any(axis=0))
     return Topology(spec, ends, n, edofs, pat, t, free, shaft, outer, shaft_elements,
-                    sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]), red)
+                    sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]), red,
+                    blocks.upper_scatter(pat, red) if ends == "open" else None)
 
 
 def _facet_dofs(basis, facets) -> np.ndarray:
@@ -244,7 +246,8 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
     sec["topology"] = t2 - t1
     basis = cell_values(mesh, spec.make(), topo.element_dofs, topo.n_scalar, intorder=spec.intorder)
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
-    k = blocks.stiffness(basis, topo.pattern, lam, mu)
+    # open ends: only the upper block triangle of K_r, which PARDISO reads (blocks.UpperScatter)
+    k = blocks.stiffness(basis, topo.pattern if topo.upper is None else topo.upper, lam, mu)
     f, fe_body, fe_face, fb = load_vector(flight_mesh, basis, spec, material, loads)
     t3 = time.perf_counter()
     sec["assembly"] = (t1 - t0) + (t3 - t2)
@@ -255,13 +258,13 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
         u = topo.t @ ur
     else:
         fr = topo.free
-        ur, name = solve_spd(topo.reduction.reduce(k), f[fr], solver)
+        ur, name = solve_spd(k, f[fr], solver, upper=True)
         u = np.zeros(3 * topo.n_scalar)
         u[fr] = ur
     t4 = time.perf_counter()
     sec["solve"] = t4 - t3
 
-    res = _recover(flight_mesh, basis, topo, material, k, f, u, fe_body, fe_face, fb, recover == "all")
+    res = _recover(flight_mesh, basis, topo, material, f, u, fe_body, fe_face, fb, recover == "all")
     t5 = time.perf_counter()
     sec["recovery"] = t5 - t4
     sec["total"] = t5 - t0
@@ -269,16 +272,16 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
                         element=spec.name, ends=ends, seconds=sec, dof_displacement_m=u)
 
 
-def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Material, k, f, u, fe_body, fe_face,
+def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Material, f, u, fe_body, fe_face,
              fb, fields: bool = True) -> dict:
     """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants (without
     ``fields``: no stress field, peak or corner value, :data:`RECOVER` "weld")."""
     uu = u.reshape(-1, 3)
     tip = uu[topo.outer]
     i_tip = int(np.argmax(np.linalg.norm(tip, axis=1)))
-    weld, t_root = weld_stress(flight_mesh, basis, topo, material, u, fe_body, fe_face, fb)
-    r_sh = (k @ u - f).reshape(-1, 3)[topo.shaft]
-    x_sh = basis.doflocs[:, topo.shaft].T
+    shaft = shaft_forces(basis, topo, material, u, fe_body, fe_face, fb)
+    weld, t_root = weld_stress(flight_mesh, topo, shaft)
+    r_sh, x_sh = shaft.forces, shaft.points.T  # the clamp reactions K u - f, by element and shaft DOF
     out = dict(
         tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
         tip_axial_deflection_m=float(tip[int(np.argmax(np.abs(tip[:, 2]))), 2]),
@@ -348,15 +351,25 @@ def stresses(mesh, basis, uu: np.ndarray, material: Material) -> Stresses:
     return Stresses(vm, p1, vm_v, p1_v, vertex_average(vm_v, mesh.t, nv), vertex_average(p1_v, mesh.t, nv))
 
 
-def weld_stress(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Material, u, fe_body, fe_face,
-                fb) -> tuple[WeldStress, float]:
-    """(the linearised weld stress from the element nodal forces at the shaft DOFs, the root
-    thickness t_root measured on the mesh)."""
+@dataclass(frozen=True)
+class ShaftForces:
+    """The nodal forces K_e u_e - f_e of the elements at the shaft, one row per (element, local DOF on
+    the shaft): summed, they are the clamp reactions K u - f (only these elements reach the shaft)."""
+
+    forces: np.ndarray         # (m, 3)
+    points: np.ndarray         # (3, m) the DOF's location
+    element: np.ndarray        # (m,) its position in ``Topology.shaft_elements``
+
+
+def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face, fb) -> ShaftForces:
+    """The :class:`ShaftForces` of the displacement ``u`` (:func:`element_forces`, the element loads
+    taken off). The reactions come from them instead of a product of the whole K with u (the
+    open model's K is never assembled: ``fem.blocks.UpperScatter``)."""
     se = topo.shaft_elements
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
     qe = element_forces(assembly.scalar_gradients(basis, se), basis.dx[se], u.reshape(-1, 3)[basis.element_dofs[:, se].T],
                         lam, mu)
-    pos = _shaft_position(topo, flight_mesh.mesh.t.shape[1])
+    pos = _shaft_position(topo, basis.dx.shape[0])
     if fe_body is not None:
         qe -= fe_body[se]
     face_el = fb.tind
@@ -364,11 +377,15 @@ def weld_stress(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Ma
     np.add.at(qe, pos[face_el[hit]], -fe_face[hit])
     qe = qe.reshape(se.size, -1, 3)
     el_idx, loc = np.nonzero(topo.shaft_local)
-    forces = qe[el_idx, loc]
-    pts = basis.doflocs[:, basis.element_dofs[loc, se[el_idx]]]
-    zeta, t_root = _root_section(flight_mesh, pts)
+    return ShaftForces(qe[el_idx, loc], basis.doflocs[:, basis.element_dofs[loc, se[el_idx]]], el_idx)
+
+
+def weld_stress(flight_mesh: FlightMeshLike, topo: Topology, shaft: ShaftForces) -> tuple[WeldStress, float]:
+    """(the linearised weld stress from the element nodal forces at the shaft DOFs, the root
+    thickness t_root measured on the mesh)."""
+    zeta, t_root = _root_section(flight_mesh, shaft.points)
     station, area, centres = weld_stations(flight_mesh, topo, t_root)
-    return linearised(forces, pts, zeta, station[el_idx], area, centres), t_root
+    return linearised(shaft.forces, shaft.points, zeta, station[shaft.element], area, centres), t_root
 
 
 def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:

@@ -108,14 +108,17 @@ class BlockPattern:
         return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nodes.nnz)
 
 
-def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int) -> np.ndarray:
+def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None) -> np.ndarray:
     """out[t] = the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3): one product of
     a 0/1 scatter matrix (nnz x m, one entry per column, built from ``target`` as it is, no sort)
     with the blocks as rows of 9 (scipy's compiled CSC kernel; measured against 9 bincounts, one
     per block entry, on the 39.8k-DOF turn: 0.03-0.06 s against 0.03 s warm, but one output
-    array instead of nine, which is what a cold process pays for in page faults)."""
-    m = target.size
-    s = sp.csc_matrix((np.ones(m), target, np.arange(m + 1)), shape=(nnz, m))
+    array instead of nine, which is what a cold process pays for in page faults). ``columns``
+    (m + 1,): the scatter matrix's column pointers when some blocks land nowhere (an empty column:
+    the block is never read) and ``target`` lists the landing blocks only."""
+    m = blocks.shape[0]
+    ptr = np.arange(m + 1, dtype=target.dtype) if columns is None else columns
+    s = sp.csc_matrix((np.ones(target.size), target, ptr), shape=(nnz, m))
     return (s @ blocks.reshape(m, 9)).reshape(nnz, 3, 3)
 
 
@@ -181,10 +184,65 @@ def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
                      reduced=red, one_to_one=bool(np.array_equal(target, np.arange(target.size))))
 
 
-def stiffness(basis, pattern: BlockPattern, lam, mu, chunk: int = BATCH) -> sp.bsr_matrix:
+@dataclass(frozen=True, eq=False)
+class UpperScatter:
+    """The upper block triangle of K_r of an open model (clamped nodes dropped, no slaves) straight
+    from the element blocks: the block PARDISO reads (``fem.solvers``) and nothing else.
+
+    Of an element's nb^2 node blocks those of two kept nodes with the row node's reduced number at
+    most the column node's land in the triangle (each off-diagonal pair of nodes once: K_e is
+    symmetric, so its other block is the transpose of a block K already holds); the rest are never
+    read (empty columns of the scatter matrix, :func:`add_blocks`). One index map per topology,
+    instead of the whole K, its gather by :meth:`Reduction.reduce` and the mask of
+    :func:`upper_blocks`. Measured on the jam scene's 640-element open turn (169.7k blocks of K,
+    78.6k of the triangle, 126k of the 256k element blocks land; docs/benchmarks.md 2026-12-18):
+    the scatter 4.0 ms against 5.2 ms for the whole K, and no gather (3.1 ms) or mask (3.0 ms).
+    """
+
+    upper: NodePattern        # the upper block triangle of K_r (int32 indices)
+    columns: np.ndarray       # (nel nb^2 + 1,) int32: element block i lands at target[columns[i]:columns[i + 1]]
+    target: np.ndarray        # (m,) int32: the triangle's block of each landing element block
+    per_element: int          # nb^2
+
+    @property
+    def n(self) -> int:
+        return 3 * self.upper.n
+
+    def bsr(self, blocks: np.ndarray) -> sp.bsr_matrix:
+        return sp.bsr_matrix((blocks, self.upper.indices, self.upper.indptr), shape=(self.n, self.n))
+
+    def scatter(self, lo: int, element_blocks: np.ndarray) -> np.ndarray:
+        """The triangle's blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c."""
+        a, b = lo * self.per_element, (lo + element_blocks.shape[0]) * self.per_element
+        ptr = self.columns[a:b + 1]
+        return add_blocks(self.target[ptr[0]:ptr[-1]], element_blocks.reshape(-1, 3, 3), self.upper.nnz,
+                          ptr - ptr[0])
+
+
+def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
+    """The :class:`UpperScatter` of ``pattern`` reduced by ``red`` (an open model's: a gather, no rotation)."""
+    if not red.one_to_one or red.rot_left.any() or red.rot_right.any():
+        raise ValueError("upper_scatter: the reduction of an open model (a gather of K's blocks) only")
+    rows = red.reduced.rows()
+    tri = red.reduced.indices >= rows
+    where = np.full(pattern.nodes.nnz, -1, dtype=np.int64)  # K's block -> its block in the triangle
+    where[red.keep[tri]] = np.arange(int(tri.sum()))
+    lands = where[pattern.pos.reshape(-1)]
+    hit = lands >= 0
+    columns = np.zeros(hit.size + 1, dtype=np.int32)
+    np.cumsum(hit, out=columns[1:])
+    ptr = np.zeros(red.reduced.n + 1, dtype=np.int32)
+    np.cumsum(np.bincount(rows[tri], minlength=red.reduced.n), out=ptr[1:])
+    upper = NodePattern(red.reduced.n, ptr, red.reduced.indices[tri].astype(np.int32))
+    per_element = int(pattern.pos[0].size) if pattern.pos.size else 0
+    return UpperScatter(upper, columns, lands[hit].astype(np.int32), per_element)
+
+
+def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int = BATCH) -> sp.bsr_matrix:
     """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of ``chunk`` elements at a
-    time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter`."""
-    nel = pattern.pos.shape[0]
+    time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter` (or, for an :class:`UpperScatter`,
+    the reduced upper block triangle)."""
+    nel = basis.dx.shape[0]
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
     grads_all = getattr(basis, "grads", None)  # fem.cells.CellValues holds them stacked already

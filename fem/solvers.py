@@ -132,10 +132,11 @@ def _pardiso():
 RESIDUAL_LIMIT = 1e-4
 
 
-def residual(k: sp.spmatrix, u: np.ndarray, f: np.ndarray) -> float:
-    """Relative residual |K u - f| / |f| (the absolute one when f = 0)."""
+def residual(k: sp.spmatrix, u: np.ndarray, f: np.ndarray, upper: bool = False) -> float:
+    """Relative residual |K u - f| / |f| (the absolute one when f = 0); ``upper``: ``k`` is the upper
+    block triangle of K (:func:`upper_matvec`)."""
     nf = _norm(f)
-    r = _norm(k @ u - f)
+    r = _norm((upper_matvec(k, u) if upper else k @ u) - f)
     return r / nf if nf > 0.0 else r
 
 
@@ -154,26 +155,30 @@ def _ill_conditioned(n: int, what: str) -> FemError:
                     f"radially, use fewer layers through the thickness or raise mesh.thickness_floor_m")
 
 
-def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto") -> tuple[np.ndarray, str]:
+def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto", upper: bool = False) -> tuple[np.ndarray, str]:
     """Solve K u = f for symmetric positive definite K; return (u, solver name).
 
+    ``upper``: ``k`` is K's upper block triangle (3 x 3 BSR, sorted; ``fem.blocks.UpperScatter``),
+    which PARDISO reads as it is; the other solvers get the whole K (:func:`symmetric_from_upper`).
     The relative residual is checked against ``RESIDUAL_LIMIT``: an ill-conditioned
     system raises :class:`FemError` instead of returning a wrong answer.
     """
     name = choose(solver, k.shape[0])
     check_size(k.shape[0])
-    u = _direct(k, f, name)
-    res = residual(k, u, f)
+    if upper and name != "pardiso":
+        k, upper = symmetric_from_upper(k), False
+    u = _direct(k, f, name, upper)
+    res = residual(k, u, f, upper)
     if not res <= RESIDUAL_LIMIT:  # also catches nan
         raise _ill_conditioned(k.shape[0], f"{res:.3g}")
     return u, name
 
 
-def _direct(k: sp.spmatrix, f: np.ndarray, name: str) -> np.ndarray:
+def _direct(k: sp.spmatrix, f: np.ndarray, name: str, upper: bool = False) -> np.ndarray:
     if name == "pardiso":
         ps = _pardiso()
         if _blocked(k):
-            return _pardiso_blocks(ps.libmkl, k, f)
+            return _pardiso_blocks(ps.libmkl, k if upper else upper_blocks(k), f)
         try:
             u = ps.solve(upper_triangle(k.tocsr()) if k.has_sorted_indices else sp.triu(k, format="csr"), f)
         except Exception as exc:  # noqa: BLE001 - pypardiso raises a bare Exception on a zero pivot
@@ -203,9 +208,10 @@ def _blocked(k: sp.spmatrix) -> bool:
 BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 35: 1, 37: 3}
 
 
-def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
+def _pardiso_blocks(lib, ku: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     """Solve K u = f with MKL PARDISO (``lib``: the libmkl_rt that pypardiso loaded), real symmetric
-    positive definite (mtype 2), on the upper block triangle of ``k`` in PARDISO's BSR input
+    positive definite (mtype 2), on K's upper block triangle ``ku`` (:func:`fem.blocks.upper_blocks`,
+    ``fem.blocks.UpperScatter``) in PARDISO's BSR input
     (``iparm[36] = 3``, zero-based): analysis, factorisation and solve in one call (phase 13),
     then all of its memory released (phase -1); up to :data:`KEEP_ANALYSIS_DOFS` the analysis is
     kept for the next solve of the same pattern (:class:`KeptAnalysis`). pypardiso's ``solve``
@@ -217,21 +223,20 @@ def _pardiso_blocks(lib, k: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     13.3k-node graph instead of the 39.8k-DOF one (METIS 0.07 s instead of 0.17 s, the symbolic
     phase 0.01 s instead of 0.1 s), with the same nnz(L) (14.4M); no iterative refinement steps
     (two in the CSR default); and no scalar CSR copy or triangle of K is built."""
-    ku = upper_blocks(k)
     nbr = ku.shape[0] // 3
     data = np.ascontiguousarray(ku.data)  # zero-based: row-major blocks, scipy's own layout
     ia = np.ascontiguousarray(ku.indptr, dtype=np.int32)
     ja = np.ascontiguousarray(ku.indices, dtype=np.int32)
     b = np.ascontiguousarray(f, dtype=float)
     x = np.zeros_like(b)
-    if k.shape[0] <= KEEP_ANALYSIS_DOFS:
+    if ku.shape[0] <= KEEP_ANALYSIS_DOFS:
         err = KEPT.solve(lib, (nbr, array_key(ia), array_key(ja)), data, ia, ja, b, x)
     else:
         pt, iparm = np.zeros(64, dtype=np.int64), _block_iparm()
         err = _pardiso_call(lib, pt, 13, nbr, data, ia, ja, iparm, b, x)
         _pardiso_call(lib, pt, -1, nbr, data, ia, ja, iparm, b, x)  # bounded memory: keep no factorisation
     if err != 0:
-        raise _ill_conditioned(k.shape[0], f"not computed (PARDISO error code {err})")
+        raise _ill_conditioned(ku.shape[0], f"not computed (PARDISO error code {err})")
     return x
 
 
@@ -307,3 +312,63 @@ def _pardiso_call(lib, pt, phase: int, n: int, data, ia, ja, iparm, b, x) -> int
                 np.zeros(0, dtype=np.int32).ctypes.data_as(i32), ctypes.byref(one), iparm.ctypes.data_as(i32),
                 ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64), ctypes.byref(err))
     return int(err.value)
+
+
+def symmetric_from_upper(ku: sp.spmatrix) -> sp.csr_matrix:
+    """The whole symmetric K (CSR) of its upper block triangle ``ku`` (diagonal blocks whole): its
+    scalar upper triangle U and U's strict part transposed (for the solvers that take all of K)."""
+    u = upper_triangle(sp.csr_matrix(ku))
+    return (u + sp.triu(u, k=1).T).tocsr()
+
+
+class _Descr(ctypes.Structure):
+    """MKL's ``matrix_descr``: type, fill mode, diagonal (mkl_spblas.h)."""
+
+    _fields_ = [("type", ctypes.c_int), ("mode", ctypes.c_int), ("diag", ctypes.c_int)]
+
+
+#: mkl_spblas.h's enums: SPARSE_OPERATION_NON_TRANSPOSE, SPARSE_MATRIX_TYPE_SYMMETRIC, SPARSE_FILL_MODE_UPPER,
+#: SPARSE_DIAG_NON_UNIT, SPARSE_INDEX_BASE_ZERO, SPARSE_LAYOUT_ROW_MAJOR (the blocks' layout).
+_NON_TRANSPOSE, _SYMMETRIC, _UPPER, _NON_UNIT, _ZERO_BASED, _ROW_MAJOR = 10, 21, 41, 50, 0, 101
+
+
+def upper_matvec(ku: sp.spmatrix, x: np.ndarray) -> np.ndarray:
+    """K x of a symmetric K from its upper block triangle ``ku`` (``fem.blocks.UpperScatter``; diagonal
+    blocks whole). With MKL (pypardiso's libmkl_rt): its sparse BLAS on the 3 x 3 block triangle as a
+    symmetric matrix (``mkl_sparse_d_mv``), no copy, on one MKL thread. Measured on the jam scene's
+    reduced 10,752-DOF K_r (78.6k blocks of 153.6k; docs/benchmarks.md 2026-12-18): 0.53 ms against
+    1.1 ms for scipy's BSR product with the whole K_r and 2.7 ms for U x + U^T x - D x in scipy; on
+    MKL's two threads 0.39 ms on a quiet machine but 8-14 ms while another process held a core.
+    Without MKL, or for another matrix, K x by :func:`symmetric_from_upper`."""
+    x = np.ascontiguousarray(x, dtype=float)
+    if not (_blocked(ku) and "pardiso" in available()):
+        return symmetric_from_upper(ku) @ x
+    lib = _pardiso().libmkl
+    ia = np.ascontiguousarray(ku.indptr, dtype=np.int32)
+    ja = np.ascontiguousarray(ku.indices, dtype=np.int32)
+    y = np.empty_like(x)
+    before = lib.MKL_Set_Num_Threads_Local(1)
+    try:
+        err = _mkl_symmetric_mv(lib, ia, ja, np.ascontiguousarray(ku.data), x, y)
+    finally:
+        lib.MKL_Set_Num_Threads_Local(before)  # 0: back to MKL's global number (PARDISO's two)
+    if err != 0:
+        raise FemError(f"MKL sparse BLAS status = {err}: allowed 0 (the symmetric product of K's upper block triangle)")
+    return y
+
+
+def _mkl_symmetric_mv(lib, ia, ja, data, x, y) -> int:
+    """y = K x by ``mkl_sparse_d_mv`` on a handle of the zero-based 3 x 3 BSR upper triangle (ia, ja, data),
+    made and destroyed here (it holds no copy); MKL's status."""
+    i32, f64 = ctypes.POINTER(ctypes.c_int32), ctypes.POINTER(ctypes.c_double)
+    n = ia.size - 1
+    handle = ctypes.c_void_p()
+    err = lib.mkl_sparse_d_create_bsr(ctypes.byref(handle), _ZERO_BASED, _ROW_MAJOR, n, n, 3, ia.ctypes.data_as(i32),
+                                      ia[1:].ctypes.data_as(i32), ja.ctypes.data_as(i32), data.ctypes.data_as(f64))
+    if err != 0:
+        return err
+    try:
+        return lib.mkl_sparse_d_mv(_NON_TRANSPOSE, ctypes.c_double(1.0), handle, _Descr(_SYMMETRIC, _UPPER, _NON_UNIT),
+                                   x.ctypes.data_as(f64), ctypes.c_double(0.0), y.ctypes.data_as(f64))
+    finally:
+        lib.mkl_sparse_destroy(handle)

@@ -12,7 +12,7 @@ from skfem import Basis
 
 import fem
 import mesh as meshpkg
-from fem import assembly, blocks
+from fem import assembly, blocks, solvers
 from fem.analysis import topology
 from fem.constraints import match_periodic, rotation_z, transformation
 from fem.elements import ELEMENTS
@@ -139,3 +139,85 @@ def test_element_pattern_equals_np_unique_of_the_elements_node_pairs(name):
     np.testing.assert_array_equal(got.nodes.indices, uniq % b.N)
     np.testing.assert_array_equal(np.diff(got.nodes.indptr), np.bincount(uniq // b.N, minlength=b.N))
     np.testing.assert_array_equal(got.pos, pos.reshape(nel, nb, nb))
+
+
+@pytest.mark.parametrize("name", list(ELEMENTS))
+def test_upper_scatter_is_the_reduced_upper_triangle_of_skfem_s_matrix(name):
+    """An open model's upper block triangle of K_r straight from the element blocks
+    (``blocks.UpperScatter``, in several chunks) equals the former path, the gather of K's kept
+    blocks (``Reduction.reduce``) and the mask of ``upper_blocks``, to the bit, and the upper
+    triangle of stock skfem's assembled K[free][:, free]."""
+    spec = ELEMENTS[name]
+    fm = _mesh(spec.mesh_kind, extent_deg=30.0, circumferential_elements=3)
+    topo = topology(fm, name, "open")
+    b, k = _k(fm, spec, topo)
+    got = blocks.stiffness(b, topo.upper, MAT.lame_lambda_pa, MAT.shear_modulus_pa, chunk=7)
+    k7 = blocks.stiffness(b, topo.pattern, MAT.lame_lambda_pa, MAT.shear_modulus_pa, chunk=7)  # the same sums
+    old = blocks.upper_blocks(topo.reduction.reduce(k7))
+    np.testing.assert_array_equal(got.indptr, old.indptr)
+    np.testing.assert_array_equal(got.indices, old.indices)
+    assert np.array_equal(got.data, old.data)
+    from skfem import BilinearForm, ElementVector, asm
+    from skfem.models.elasticity import linear_elasticity
+    vb = Basis(fm.mesh, ElementVector(spec.make()), intorder=spec.intorder)
+    ref = asm(BilinearForm(linear_elasticity(MAT.lame_lambda_pa, MAT.shear_modulus_pa)), vb).tocsr()
+    ref = sp.triu(ref[topo.free][:, topo.free])
+    assert abs(sp.triu(got) - ref).max() <= 1e-12 * abs(ref).max()
+    assert np.all(got.indices >= np.repeat(np.arange(got.shape[0] // 3), np.diff(got.indptr)))  # no block below
+    # the whole K_r from it, and K_r x from it (MKL's symmetric product where installed)
+    kr = topo.reduction.reduce(k)
+    assert abs(solvers.symmetric_from_upper(got) - kr).max() <= 1e-15 * abs(kr).max()
+    x = np.random.default_rng(4).standard_normal(kr.shape[0])
+    np.testing.assert_allclose(solvers.upper_matvec(got, x), kr @ x, rtol=0, atol=1e-13 * np.abs(kr @ x).max())
+
+
+def test_upper_scatter_refuses_a_periodic_reduction():
+    fm = _mesh("hex", extent_deg=20.0, circumferential_elements=2)
+    topo = topology(fm, "HexS2", "helical")
+    assert topo.upper is None
+    with pytest.raises(ValueError, match="open model"):
+        blocks.upper_scatter(topo.pattern, topo.reduction)
+
+
+@pytest.mark.parametrize("solver", ["pardiso", "scipy"])
+def test_solve_spd_on_the_upper_triangle_equals_the_whole_matrix(solver):
+    """``solve_spd(upper=True)``: PARDISO reads the triangle as it is, SuperLU gets the whole K_r; the
+    displacement equals the solve of the whole K_r to round-off and the residual is K_r's."""
+    if solver not in solvers.available():
+        pytest.skip(f"{solver} not installed")
+    fm = _mesh("hex", extent_deg=30.0, circumferential_elements=3)
+    topo = topology(fm, "HexS2", "open")
+    b, k = _k(fm, ELEMENTS["HexS2"], topo)
+    kr = topo.reduction.reduce(k)
+    ku = blocks.stiffness(b, topo.upper, MAT.lame_lambda_pa, MAT.shear_modulus_pa)
+    f = np.random.default_rng(5).standard_normal(kr.shape[0])
+    ref = sp.linalg.spsolve(kr.tocsc(), f)
+    u, name = solvers.solve_spd(ku, f, solver, upper=True)
+    assert name == solver
+    np.testing.assert_allclose(u, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+    # both at round-off (K_r u and f cancel to 1e-11 of |f|): the triangle's K_r u is K_r's
+    assert solvers.residual(ku, u, f, upper=True) == pytest.approx(solvers.residual(kr, u, f), abs=1e-10)
+    assert solvers.residual(ku, u, f, upper=True) <= 1e-9
+
+
+@pytest.mark.parametrize("ends,extent", [("open", 30.0), ("helical", 20.0)])
+def test_reactions_from_the_shaft_element_forces_equal_k_u_minus_f(ends, extent):
+    """The clamp reactions (resultant and moment) from the shaft elements' nodal forces equal the
+    former K u - f at the shaft DOFs, with K stock skfem's assembled matrix."""
+    from skfem import BilinearForm, ElementVector, asm
+    from skfem.models.elasticity import linear_elasticity
+    spec = ELEMENTS["HexS2"]
+    fm = _mesh("hex", extent_deg=extent, circumferential_elements=3)
+    loads = fem.Loads(uniform_pressure_pa=2e4, gravity_m_per_s2=9.81, angular_speed_rad_per_s=5.0,
+                      edge_line_load_n_per_m=300.0)  # every kind of load, on elements at the shaft or not
+    res = fem.solve(fm, MAT, loads, ends=ends, element="HexS2")
+    topo = topology(fm, "HexS2", ends)
+    vb = Basis(fm.mesh, ElementVector(spec.make()), intorder=spec.intorder)
+    k = asm(BilinearForm(linear_elasticity(MAT.lame_lambda_pa, MAT.shear_modulus_pa)), vb)
+    b = Basis(fm.mesh, spec.make(), intorder=spec.intorder)
+    f = fem.analysis.load_vector(fm, b, spec, MAT, loads)[0]
+    r = (k @ res.dof_displacement_m - f).reshape(-1, 3)[topo.shaft]
+    x = b.doflocs[:, topo.shaft].T
+    scale = np.abs(res.applied_load_n).max()
+    np.testing.assert_allclose(res.reaction_n, r.sum(axis=0), rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(res.reaction_moment_nm, np.cross(x, r).sum(axis=0), rtol=0, atol=1e-9 * scale * 0.15)
