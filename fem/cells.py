@@ -179,9 +179,15 @@ def cell_values(mesh, elem, element_dofs: np.ndarray, n_dofs: int, intorder: int
     if quadrature is None:
         quadrature = quadrature_rule(mesh.refdom, intorder)
     ref = cell_reference(mesh, elem, quadrature, element_dofs, n_dofs)
-    _, det, inv = jacobians(mesh.p, mesh.t, ref.geo_dn)
-    grads = np.einsum("ijeq,aiq->ajeq", inv, ref.dphi)  # grad phi_a = J^-T dphi_a
+    grads, det = physical_gradients(mesh.p, mesh.t, ref)
     return CellValues(ref=ref, p=mesh.p, t=mesh.t, grads=grads, dx=np.abs(det) * ref.W[None, :])
+
+
+def physical_gradients(p: np.ndarray, t: np.ndarray, ref: CellReference) -> tuple[np.ndarray, np.ndarray]:
+    """(grad phi_a = J^-T dphi_a (nb, dim, nel, nq), det J (nel, nq)) of the elements ``t`` (nv, nel), which
+    may be a few columns of the mesh's connectivity (``fem.sections``: the elements of one line)."""
+    _, det, inv = jacobians(p, t, ref.geo_dn)
+    return np.einsum("ijeq,aiq->ajeq", inv, ref.dphi), det
 
 
 class Numbering:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from skfem import MeshHex
 
-from .cells import cell_values, dofs
+from .cells import cell_reference, dofs, physical_gradients
 from .elements import element_spec
 from .errors import FemError
 from .material import Material
@@ -144,10 +144,11 @@ def _linearise(flight_mesh, result, material: Material, element: str, el: np.nda
     elem = spec.make()
     num = dofs(mesh, elem)  # the topology's numbering (element_dofs, N), cached
     cells = el.ravel()
-    # the line's points on every element (one vectorised pass; the reference data cached per topology)
-    cv = cell_values(mesh, elem, num.element_dofs, num.N, quadrature=(pts, _WZ))
-    x = np.einsum("ike,kq->ieq", mesh.p[:, mesh.t[:, cells]], cv.ref.geo_n)  # (3, n_l n_c, nq)
-    grads = cv.grads[:, :, cells, :].transpose(2, 3, 0, 1)
+    # the line's points on its elements only (the reference data cached per topology; measured on the jam
+    # scene's 640-element turn, 2 elements: 3.2 ms a linearised_at on every element, docs/benchmarks.md 2026-12-18)
+    ref = cell_reference(mesh, elem, (pts, _WZ), num.element_dofs, num.N)
+    x = np.einsum("ike,kq->ieq", mesh.p[:, mesh.t[:, cells]], ref.geo_n)  # (3, n_l n_c, nq)
+    grads = physical_gradients(mesh.p, mesh.t[:, cells], ref)[0].transpose(2, 3, 0, 1)
     uu = result.dof_displacement_m.reshape(-1, 3)
     sig = cauchy_stress(displacement_gradient(grads, uu[num.element_dofs[:, cells].T]),
                         material.lame_lambda_pa, material.shear_modulus_pa)  # (n_l n_c, nq, 3, 3)
