@@ -26,7 +26,7 @@ from .facets import facet_values
 from .loads import Loads, body_load, edge_load, facet_load
 from .material import Material
 from .meshlike import FlightMeshLike, HelicoidGeometry, underside_z
-from .recovery import cauchy_stress, displacement_gradient, max_principal, vertex_average, von_mises
+from .recovery import cauchy_stress, displacement_gradient, flat_gradients, max_principal, vertex_average, von_mises
 from .solvers import solve_spd
 from .weld import WeldStress, linearised
 
@@ -393,8 +393,10 @@ def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, 
     internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3):
     the same as the element stiffness times the displacement (linear elasticity), without forming
     the (3 nb)^2 matrices. ``grads`` (nel, nq, nb, 3) (``assembly.scalar_gradients``), ``dx`` (nel, nq)."""
-    sig = cauchy_stress(displacement_gradient(grads, u_local), lam, mu)
-    return np.einsum("eq,eqij,eqaj->eai", dx, sig, grads, optimize=True).reshape(grads.shape[0], -1)
+    sig = cauchy_stress(displacement_gradient(grads, u_local), lam, mu)  # symmetric: [e, q, i, j] = [e, q, j, i]
+    sw = (sig * dx[:, :, None, None]).reshape(grads.shape[0], -1, 3)        # [e, (q, j), i]
+    # one batched product per element (0.5 against 0.77 ms for the einsum on the jam scene's 80 shaft elements)
+    return np.matmul(flat_gradients(grads), sw).reshape(grads.shape[0], -1)
 
 
 def _shaft_position(topo: Topology, n_elements: int) -> np.ndarray:

@@ -122,9 +122,15 @@ def jacobians(p: np.ndarray, t: np.ndarray, geo_dn: np.ndarray) -> tuple[np.ndar
     """J (3, 3, nel, nq), det J (nel, nq) and J^-1 (3, 3, nel, nq) in one pass.
 
     J_ij = sum_k x_i(k) dN_k/dX_j at the same reference points in every element
-    (``geo_dn`` (nv, 3, nq)); see :func:`gathered_jacobians`.
+    (``geo_dn`` (nv, 3, nq)): one matrix product, the vertex coordinates (3 nel x nv) times the
+    gradients (nv x 3 nq). Measured on the jam scene's 640 HexS2 elements at 27 points: 0.23 ms
+    against 1.4 ms for the ``einsum`` of the same sum, and the cofactors after it 0.47 against
+    0.72 ms (docs/benchmarks.md 2026-12-18). See :func:`gathered_jacobians`.
     """
-    return _det_inv(np.einsum("ike,kjq->ijeq", p[:, t], geo_dn))
+    nv, dim, nq = geo_dn.shape
+    x = p[:, t].transpose(0, 2, 1).reshape(-1, nv)  # (3 nel, nv)
+    jac = (x @ geo_dn.reshape(nv, dim * nq)).reshape(p.shape[0], t.shape[1], dim, nq)
+    return _det_inv(np.ascontiguousarray(jac.transpose(0, 2, 1, 3)))
 
 
 def gathered_jacobians(xe: np.ndarray, geo_dn: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
