@@ -13,7 +13,8 @@ topology, instead of two sparse matrix products.
 
 The matrix is held as scipy's block sparse rows (BSR, 3 x 3 blocks) and handed to the
 direct solver as CSR (scipy's compiled ``tocsr``); no index array of (3 nb)^2 entries per
-element is ever built.
+element is ever built. An open model's K is not assembled at all: the element blocks are
+scattered straight into the upper block triangle of K_r that PARDISO reads (:class:`UpperScatter`).
 """
 
 from __future__ import annotations
