@@ -116,8 +116,9 @@ def _plan_inverse(mesh, e: int, target: np.ndarray) -> tuple[float, float]:
     y = np.array([0.5, 0.5])
     for _ in range(30):
         pt = np.array([[y[0]], [y[1]], [0.0]])
-        phi = np.array([el1.lbasis(pt, a)[0][0] for a in range(8)])           # (8,)
-        dphi = np.array([el1.lbasis(pt, a)[1][:2, 0] for a in range(8)])      # (8, 2)
+        basis = [el1.lbasis(pt, a) for a in range(8)]                         # once per vertex function
+        phi = np.array([v[0][0] for v in basis])                               # (8,)
+        dphi = np.array([d[:2, 0] for _, d in basis])                          # (8, 2)
         r = xy @ phi - target
         step = np.linalg.solve(xy @ dphi, r)
         y = y - step
