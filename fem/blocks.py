@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from . import threads
 from .assembly import element_blocks
 
 #: Elements per scatter of :func:`stiffness`: their node blocks are held at once (28.8 kB per
@@ -240,23 +241,24 @@ def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
 
 
 def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int = BATCH) -> sp.bsr_matrix:
-    """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of ``chunk`` elements at a
-    time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter` (or, for an :class:`UpperScatter`,
-    the reduced upper block triangle)."""
+    """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of at most ``chunk``
+    elements at a time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter` (or, for an
+    :class:`UpperScatter`, the reduced upper block triangle); the element ranges run on
+    ``fem.threads``' threads (each range's scatter is a whole global block array, summed here)."""
     nel = basis.dx.shape[0]
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
     grads_all = getattr(basis, "grads", None)  # fem.cells.CellValues holds them stacked already
     if grads_all is None:
         grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
-    out = None
-    for lo in range(0, nel, chunk):
-        hi = min(nel, lo + chunk)
-        part = pattern.scatter(lo, element_blocks(grads_all[:, :, lo:hi], basis.dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
-        if out is None:
-            out = part
-        else:
-            out += part
+
+    def part(lo: int, hi: int) -> np.ndarray:
+        return pattern.scatter(lo, element_blocks(grads_all[:, :, lo:hi], basis.dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
+
+    parts = threads.run(part, threads.ranges(nel, chunk))  # element ranges on fem.threads' threads
+    out = parts[0]
+    for p in parts[1:]:
+        out += p
     return pattern.bsr(out)
 
 
