@@ -144,7 +144,69 @@ def topology(flight_mesh: FlightMeshLike, element: str = "HexS2", ends: str = "h
     g = flight_mesh.geometry
     extent = float(flight_mesh.extent_rad)
     key = (array_key(mesh.t), mesh.p.shape, spec.name, ends, round(extent, 12), float(g.pitch_m), g.handedness)
+    if ends == "open" and basis is None:  # kept on disk between processes too (fem.store)
+        return TOPOLOGIES.get(key, lambda: _stored_topology(flight_mesh, spec))
     return TOPOLOGIES.get(key, lambda: _build_topology(flight_mesh, spec, ends, basis))
+
+
+#: A topology that took at least this long to build is written to ``fem.store`` (the open turn of
+#: the jam scene: 38-45 ms; an open sector of a few elements is rebuilt in about 1 ms).
+STORE_MIN_BUILD_S = 0.005
+
+
+def _stored_topology(flight_mesh: FlightMeshLike, spec: ElementSpec) -> Topology:
+    """An open model's topology from ``fem.store``, else built (and stored when it took a while):
+    it depends on the connectivity, the clamped and free boundaries and the element only."""
+    from . import store
+
+    mesh = flight_mesh.mesh
+    parts = (np.asarray(mesh.t), np.asarray(mesh.boundaries["shaft"]), np.asarray(mesh.boundaries["outer"]),
+             mesh.p.shape, spec.name)
+    arrays = store.load("topology", parts)
+    if arrays is not None:
+        try:
+            return _topology_from_arrays(arrays, spec)
+        except (KeyError, ValueError, TypeError):  # a file of another layout: build it again
+            pass
+    t0 = time.perf_counter()
+    topo = _build_topology(flight_mesh, spec, "open", None)
+    if time.perf_counter() - t0 >= STORE_MIN_BUILD_S:
+        store.save("topology", parts, _topology_arrays(topo))
+    return topo
+
+
+def _node_pattern_arrays(prefix: str, p: blocks.NodePattern) -> dict:
+    return {f"{prefix}.n": np.asarray(p.n), f"{prefix}.indptr": p.indptr, f"{prefix}.indices": p.indices}
+
+
+def _node_pattern(a: dict, prefix: str) -> blocks.NodePattern:
+    return blocks.NodePattern(int(a[f"{prefix}.n"]), a[f"{prefix}.indptr"], a[f"{prefix}.indices"])
+
+
+def _topology_arrays(t: Topology) -> dict:
+    """An open model's :class:`Topology` as named arrays (``fem.store``), :func:`_topology_from_arrays`' input."""
+    r, u = t.reduction, t.upper
+    return {"n_scalar": np.asarray(t.n_scalar), "edofs": t.edofs, "free": t.free, "shaft": t.shaft,
+            "outer": t.outer, "shaft_elements": t.shaft_elements, "shaft_local": t.shaft_local,
+            "shaft_facets": t.shaft_facets, "pattern.pos": t.pattern.pos,
+            **_node_pattern_arrays("pattern.nodes", t.pattern.nodes),
+            "reduction.keep": r.keep, "reduction.target": r.target, "reduction.rot_left": r.rot_left,
+            "reduction.rot_right": r.rot_right, "reduction.rotation": r.rotation,
+            "reduction.one_to_one": np.asarray(r.one_to_one), **_node_pattern_arrays("reduction.reduced", r.reduced),
+            "upper.columns": u.columns, "upper.target": u.target, "upper.per_element": np.asarray(u.per_element),
+            **_node_pattern_arrays("upper.upper", u.upper)}
+
+
+def _topology_from_arrays(a: dict, spec: ElementSpec) -> Topology:
+    red = blocks.Reduction(keep=a["reduction.keep"], target=a["reduction.target"], rot_left=a["reduction.rot_left"],
+                           rot_right=a["reduction.rot_right"], rotation=a["reduction.rotation"],
+                           reduced=_node_pattern(a, "reduction.reduced"), one_to_one=bool(a["reduction.one_to_one"]))
+    upper = blocks.UpperScatter(_node_pattern(a, "upper.upper"), a["upper.columns"], a["upper.target"],
+                                int(a["upper.per_element"]))
+    return Topology(spec, "open", int(a["n_scalar"]), a["edofs"], blocks.BlockPattern(_node_pattern(a, "pattern.nodes"),
+                                                                                       a["pattern.pos"]),
+                    None, a["free"], a["shaft"], a["outer"], a["shaft_elements"], a["shaft_local"], a["shaft_facets"],
+                    red, upper)
 
 
 def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, basis) -> Topology:

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import os
 import threading
-from concurrent.futures import ThreadPoolExecutor
 from typing import Callable, Sequence, TypeVar
 
 T = TypeVar("T")
@@ -29,7 +28,7 @@ MAX_THREADS = 8
 MIN_ELEMENTS = 128
 
 _lock = threading.Lock()
-_pool: ThreadPoolExecutor | None = None
+_pool = None  # a concurrent.futures.ThreadPoolExecutor, imported on first use (a start imports none)
 _limit: int | None = None
 
 
@@ -77,10 +76,12 @@ def run(func: Callable[[int, int], T], spans: Sequence[tuple[int, int]]) -> list
     return [first] + [f.result() for f in futures]
 
 
-def _get_pool() -> ThreadPoolExecutor:
+def _get_pool():
     global _pool
     with _lock:
         if _pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
             _pool = ThreadPoolExecutor(max_workers=max(1, count() - 1), thread_name_prefix="fem")
         return _pool
 

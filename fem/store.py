@@ -1,0 +1,179 @@
+"""Index maps kept on disk between processes: the topology of an open model (``fem.analysis``).
+
+A fresh process that solves the jam scene's open turn (10,752 DOFs) spent 38-45 ms building its
+topology: skfem's DOF numbering, the element node-pair pattern (a sort of 256k pairs), the
+clamp's reduction and the upper-triangle scatter (docs/benchmarks.md 2026-12-19). All of it is a
+function of the connectivity, the boundaries and the code that builds it, so it is written once
+to a file and read back (a few ms) by every later process, as a compiler keeps its object files.
+
+**Where.** ``FLIGHTLIFE_CACHE_DIR``, else ``$XDG_CACHE_HOME/flightlife``, else
+``~/.cache/flightlife``; ``FLIGHTLIFE_CACHE_DIR=off`` turns the store off. At most
+:data:`MAX_FILES` files are kept (the oldest go first).
+
+**When a file is used.** Its name is the SHA-256 of everything the value depends on: the
+caller's key (the connectivity's and boundaries' bytes, element, ends), the bytes of the source
+files that build it (:data:`SOURCES`), and numpy's and scikit-fem's versions, so a changed
+mesh, code or library reads no stale file. A file that cannot be read (truncated, another
+format) is removed and the value built again. Files are written to a temporary name and
+renamed, so a concurrent reader (a sweep's workers) sees a whole file or none. Any failure to
+write (read-only or full disk) leaves the store out of it: the value is still returned.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import mmap
+import os
+import tempfile
+import time
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+ENV = "FLIGHTLIFE_CACHE_DIR"
+#: Files kept in the store at most (each open turn's topology is 5-10 MB).
+MAX_FILES = 32
+#: The sources whose code decides what is stored (a change to any of them changes every name).
+SOURCES = ("analysis.py", "blocks.py", "cells.py", "constraints.py", "elements.py", "store.py")
+FORMAT = "flightlife-store-1"
+
+
+def directory() -> Path | None:
+    """The store's folder, or None when it is off."""
+    env = os.environ.get(ENV)
+    if env is not None:
+        return None if env.strip().lower() in ("", "off", "0", "none") else Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "flightlife"
+
+
+@lru_cache(maxsize=1)
+def _code_digest() -> bytes:
+    import skfem
+
+    h = hashlib.sha256(FORMAT.encode())
+    here = Path(__file__).resolve().parent
+    for name in SOURCES:
+        h.update((here / name).read_bytes())
+    h.update(f"numpy {np.__version__} skfem {getattr(skfem, '__version__', '?')}".encode())
+    return h.digest()
+
+
+def name(kind: str, parts: tuple) -> str:
+    """The file name of a value of ``kind`` keyed by ``parts`` (arrays, strings, numbers)."""
+    h = hashlib.sha256(_code_digest())
+    h.update(kind.encode())
+    for p in parts:
+        if isinstance(p, np.ndarray):
+            a = np.asarray(p, order="C")
+            h.update(f"{a.dtype.str}{a.shape}".encode())
+            h.update(a.tobytes())
+        else:
+            h.update(repr(p).encode())
+    return f"{kind}-{h.hexdigest()[:40]}.bin"
+
+
+def load(kind: str, parts: tuple) -> dict[str, np.ndarray] | None:
+    """The arrays stored for (``kind``, ``parts``), or None (store off, no file, unreadable file)."""
+    folder = directory()
+    if folder is None:
+        return None
+    path = folder / name(kind, parts)
+    try:
+        with open(path, "rb") as fh:  # private (copy-on-write) map: pages never read are never loaded
+            buf = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_COPY)
+    except (OSError, ValueError):  # no such file, unreadable or empty: a miss
+        return None
+    try:
+        out = _unpack(buf)
+    except (ValueError, KeyError, TypeError):  # truncated or not ours: build it again
+        try:
+            path.unlink()
+        except OSError:
+            pass
+        return None
+    try:
+        os.utime(path)  # recently used: pruned last
+    except OSError:
+        pass
+    return out
+
+
+#: The file layout: MAGIC, the header's length (8 bytes, little-endian), the header (JSON: each
+#: array's name, dtype, shape and offset), then every array's bytes at a 64-byte aligned offset.
+#: The file is mapped (copy-on-write) and the arrays are views of the map: only the pages a solve
+#: reads are loaded (numpy's npz: a zip member and a copy per array, 13-18 ms for the jam turn's
+#: 8.7 MB; one read of it into a buffer 6.7 ms; docs/benchmarks.md 2026-12-19).
+MAGIC = b"FLSTORE1"
+ALIGN = 64
+
+
+def _pack(arrays: dict[str, np.ndarray]) -> bytes:
+    items, offset = [], 0
+    blobs = []
+    for key, value in arrays.items():
+        a = np.asarray(value, order="C")  # (not ascontiguousarray: it makes a 0-d array 1-d)
+        offset = -(-offset // ALIGN) * ALIGN
+        items.append({"name": key, "dtype": a.dtype.str, "shape": list(a.shape), "offset": offset})
+        blobs.append((offset, a.tobytes()))
+        offset += a.nbytes
+    header = json.dumps(items).encode()
+    start = -(-(len(MAGIC) + 8 + len(header)) // ALIGN) * ALIGN
+    out = bytearray(start + offset)
+    out[:len(MAGIC)] = MAGIC
+    out[len(MAGIC):len(MAGIC) + 8] = len(header).to_bytes(8, "little")
+    out[len(MAGIC) + 8:len(MAGIC) + 8 + len(header)] = header
+    for off, b in blobs:
+        out[start + off:start + off + len(b)] = b
+    return bytes(out)
+
+
+def _unpack(buf) -> dict[str, np.ndarray]:
+    if bytes(buf[:len(MAGIC)]) != MAGIC:
+        raise ValueError("not a flightlife store file")
+    n = int.from_bytes(buf[len(MAGIC):len(MAGIC) + 8], "little")
+    items = json.loads(bytes(buf[len(MAGIC) + 8:len(MAGIC) + 8 + n]))
+    start = -(-(len(MAGIC) + 8 + n) // ALIGN) * ALIGN
+    out = {}
+    for it in items:
+        dt = np.dtype(it["dtype"])
+        count = int(np.prod(it["shape"], dtype=np.int64))
+        if start + it["offset"] + count * dt.itemsize > len(buf):
+            raise ValueError("truncated store file")
+        out[it["name"]] = np.frombuffer(buf, dtype=dt, count=count, offset=start + it["offset"]).reshape(tuple(it["shape"]))
+    return out
+
+
+def save(kind: str, parts: tuple, arrays: dict[str, np.ndarray]) -> bool:
+    """Store ``arrays`` for (``kind``, ``parts``); True when written. Never raises for the disk."""
+    folder = directory()
+    if folder is None:
+        return False
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(_pack(arrays))
+            os.replace(tmp, folder / name(kind, parts))
+        except BaseException:
+            os.unlink(tmp)
+            raise
+        _prune(folder)
+        return True
+    except OSError:
+        return False
+
+
+def _prune(folder: Path) -> None:
+    """Keep the :data:`MAX_FILES` most recently used files, and no temporary file of a writer
+    that died an hour ago or more."""
+    files = sorted(folder.glob("*.bin"), key=lambda p: p.stat().st_mtime)
+    stale = [t for t in folder.glob("*.tmp") if t.stat().st_mtime < time.time() - 3600]
+    for old in files[:max(0, len(files) - MAX_FILES)] + stale:
+        try:
+            old.unlink()
+        except OSError:
+            pass
