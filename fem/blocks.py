@@ -34,6 +34,9 @@ from .assembly import element_blocks
 #: one, 0.70-1.45 s of 512-1,024 (fresh memory is what a cold process pays for: page faults);
 #: 39.8k DOFs (2,400 elements) 0.11-0.19 s of 2,048 and 0.11 s in one.
 BATCH = 2048
+#: Elements whose node blocks :func:`stiffness` computes and scatters in one pass (their blocks,
+#: 29 kB per HexS2 element, stay in cache between the two).
+SCATTER_PASS = 32
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,25 +106,54 @@ class BlockPattern:
     def assemble(self, basis, lam, mu) -> sp.bsr_matrix:
         return stiffness(basis, self, lam, mu)
 
-    def scatter(self, lo: int, element_blocks: np.ndarray) -> np.ndarray:
+    def scatter(self, lo: int, element_blocks: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """The global blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c
-        (``fem.assembly.element_blocks``), by :func:`add_blocks`: no (3 nb)^2 index array is ever formed."""
+        (``fem.assembly.element_blocks``), by :func:`add_blocks` (added into ``out`` if given): no
+        (3 nb)^2 index array is ever formed."""
         c = element_blocks.shape[0]
-        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nodes.nnz)
+        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nodes.nnz, out=out)
 
 
-def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None) -> np.ndarray:
-    """out[t] = the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3): one product of
-    a 0/1 scatter matrix (nnz x m, one entry per column, built from ``target`` as it is, no sort)
-    with the blocks as rows of 9 (scipy's compiled CSC kernel; measured against 9 bincounts, one
-    per block entry, on the 39.8k-DOF turn: 0.03-0.06 s against 0.03 s warm, but one output
-    array instead of nine, which is what a cold process pays for in page faults). ``columns``
-    (m + 1,): the scatter matrix's column pointers when some blocks land nowhere (an empty column:
-    the block is never read) and ``target`` lists the landing blocks only."""
+def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None,
+               out: np.ndarray | None = None) -> np.ndarray:
+    """out[t] += the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3) (``out`` None: a new
+    zero array): one product of a 0/1 scatter matrix (nnz x m, one entry per column, built from
+    ``target`` as it is, no sort) with the blocks as rows of 9 (scipy's compiled CSC kernel; measured
+    against 9 bincounts, one per block entry, on the 39.8k-DOF turn: 0.03-0.06 s against 0.03 s warm,
+    but one output array instead of nine, which is what a cold process pays for in page faults).
+    ``columns`` (m + 1,): the scatter matrix's column pointers when some blocks land nowhere (an empty
+    column: the block is never read) and ``target`` lists the landing blocks only.
+
+    The product adds into ``out`` in place (scipy's ``csc_matvecs``, which its own product calls on
+    a zeroed result), so :func:`stiffness` scatters each cache-sized pass of element blocks while
+    they are in cache, into one global array per thread."""
     m = blocks.shape[0]
-    ptr = np.arange(m + 1, dtype=target.dtype) if columns is None else columns
-    s = sp.csc_matrix((np.ones(target.size), target, ptr), shape=(nnz, m))
-    return (s @ blocks.reshape(m, 9)).reshape(nnz, 3, 3)
+    ptr = np.arange(m + 1, dtype=target.dtype) if columns is None else columns.astype(target.dtype, copy=False)
+    if out is None:
+        out = np.zeros((nnz, 3, 3))
+    x = np.ascontiguousarray(blocks, dtype=float).reshape(m, 9)
+    if _csc_matvecs is not None and out.flags.c_contiguous and out.dtype == float:
+        _csc_matvecs(nnz, m, 9, ptr, target, _ones(target.size), x.ravel(), out.reshape(-1))
+    else:  # pragma: no cover - a scipy without the kernel
+        out += (sp.csc_matrix((np.ones(target.size), target, ptr), shape=(nnz, m)) @ x).reshape(nnz, 3, 3)
+    return out
+
+
+try:  # scipy's compiled kernel behind csc_matrix @ dense: Y += A X (scipy.sparse._compressed)
+    from scipy.sparse._sparsetools import csc_matvecs as _csc_matvecs
+except ImportError:  # pragma: no cover
+    _csc_matvecs = None
+
+_ONES = np.ones(0)
+
+
+def _ones(n: int) -> np.ndarray:
+    """A read-only array of n ones (the scatter matrix's values), grown as needed."""
+    global _ONES
+    if _ONES.size < n:
+        _ONES = np.ones(max(n, 2 * _ONES.size))
+        _ONES.flags.writeable = False
+    return _ONES[:n]
 
 
 def element_pattern(node_dofs: np.ndarray, n_nodes: int) -> BlockPattern:
@@ -213,12 +245,13 @@ class UpperScatter:
     def bsr(self, blocks: np.ndarray) -> sp.bsr_matrix:
         return sp.bsr_matrix((blocks, self.upper.indices, self.upper.indptr), shape=(self.n, self.n))
 
-    def scatter(self, lo: int, element_blocks: np.ndarray) -> np.ndarray:
-        """The triangle's blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c."""
+    def scatter(self, lo: int, element_blocks: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """The triangle's blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c
+        (added into ``out`` if given)."""
         a, b = lo * self.per_element, (lo + element_blocks.shape[0]) * self.per_element
         ptr = self.columns[a:b + 1]
         return add_blocks(self.target[ptr[0]:ptr[-1]], element_blocks.reshape(-1, 3, 3), self.upper.nnz,
-                          ptr - ptr[0])
+                          ptr - ptr[0], out=out)
 
 
 def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
@@ -240,7 +273,8 @@ def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
     return UpperScatter(upper, columns, lands[hit].astype(np.int32), per_element)
 
 
-def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int = BATCH) -> sp.bsr_matrix:
+def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int = BATCH,
+              scatter_pass: int | None = None) -> sp.bsr_matrix:
     """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of at most ``chunk``
     elements at a time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter` (or, for an
     :class:`UpperScatter`, the reduced upper block triangle); the element ranges run on
@@ -251,9 +285,19 @@ def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int =
     grads_all = getattr(basis, "grads", None)  # fem.cells.CellValues holds them stacked already
     if grads_all is None:
         grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
+    nb = grads_all.shape[0]
+    nnz = pattern.upper.nnz if isinstance(pattern, UpperScatter) else pattern.nodes.nnz
 
     def part(lo: int, hi: int) -> np.ndarray:
-        return pattern.scatter(lo, element_blocks(grads_all[:, :, lo:hi], basis.dx[lo:hi], lam_e[lo:hi], mu_e[lo:hi]))
+        # each pass's element blocks are scattered while in cache, into the range's one global array
+        out = np.zeros((nnz, 3, 3))
+        step = SCATTER_PASS if scatter_pass is None else scatter_pass
+        buf = np.empty((min(step, hi - lo), nb, nb, 3, 3))
+        for a in range(lo, hi, step):
+            b = min(hi, a + step)
+            pattern.scatter(a, element_blocks(grads_all[:, :, a:b], basis.dx[a:b], lam_e[a:b], mu_e[a:b],
+                                              out=buf[:b - a]), out=out)
+        return out
 
     parts = threads.run(part, threads.ranges(nel, chunk))  # element ranges on fem.threads' threads
     out = parts[0]
