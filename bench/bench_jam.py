@@ -1,12 +1,18 @@
 """The jam scene: patch convergence over three levels, its cost, and a life with the jam scene.
 
     python bench/bench_jam.py [--levels 3] [--life | --life-only [--rounds N]]
+    python bench/bench_jam.py --solve [--rounds 30]
 
 Prints JSON lines: one per level (DOFs, stress under the lump and at the weld, seconds) on
 the new flight and on the flight worn to the thickness limit, the observed orders
 p = log2((f1 - f2) / (f2 - f3)) of the three levels, and with ``--life`` (or only it, ``--life-only
 [--rounds N]``) the default LX-200 life with the jam scene screened and as the full loop, and
 without the jam scene, per kinematics, interleaved in one run (compute, solve counts, trips).
+
+``--solve``: the warm jam solve of the default case (the new flight thinned a little at every
+round), with the element loops on one thread and on ``fem.threads.count()`` threads, interleaved
+in one process; and the jam turn's topology built against read back from ``fem.store`` (a temporary
+folder). One JSON line per round, then the medians and their ratios.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -76,13 +83,63 @@ def life(rounds: int = 1, kinematics: tuple[str, ...] = ("granular", "paper")) -
                               "seconds_split": pred.seconds}), flush=True)
 
 
+def solve(rounds: int) -> None:
+    import statistics
+    import tempfile
+
+    import numpy as np
+
+    from cases import adapters, process
+    from fem import analysis, store, threads
+
+    process.keep_freed_memory()
+    process.one_blas_thread()  # as the life command runs the jam scene
+    case = load_case(LX200, ["jam.enabled=true"])
+    model = JamModel(case)
+    prof = adapters.new_flight_profile(case)
+    r, t = np.asarray(prof.radius_m), np.asarray(prof.thickness_m)
+    for k in range(3):
+        model.evaluate(r, t * (1 - 0.01 * k))  # warm: topology, PARDISO's analysis, the allocator
+    n = threads.count()
+    fm, spec = model.flight_mesh, analysis.element_spec("HexS2")
+    os.environ[store.ENV] = tempfile.mkdtemp(prefix="flightlife-bench-store-")
+    analysis._stored_topology(fm, spec)  # written once
+    got = {"solve_1_thread_s": [], f"solve_{n}_threads_s": [], "topology_built_s": [], "topology_read_s": []}
+    for i in range(rounds):
+        row = {}
+        for k in (1, n):
+            threads.limit(k)
+            t0 = time.perf_counter()
+            model.evaluate(r, t * (0.97 - 0.001 * i))
+            row[f"solve_{k}_thread{'s' if k > 1 else ''}_s"] = time.perf_counter() - t0
+        threads.limit(None)
+        t0 = time.perf_counter()
+        analysis._build_topology(fm, spec, "open", None)
+        row["topology_built_s"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        analysis._stored_topology(fm, spec)
+        row["topology_read_s"] = time.perf_counter() - t0
+        for key, v in row.items():
+            got[key].append(v)
+        print(json.dumps({"bench": "jam_solve", "round": i, **row}), flush=True)
+    med = {k: statistics.median(v) for k, v in got.items()}
+    print(json.dumps({"bench": "jam_solve_summary", "rounds": rounds, "threads": n, "dofs": model.evaluate(r, t).dofs,
+                      **{f"median_{k}": v for k, v in med.items()},
+                      "ratio_threads": med[f"solve_{n}_threads_s"] / med["solve_1_thread_s"],
+                      "ratio_topology_read_over_built": med["topology_read_s"] / med["topology_built_s"]}), flush=True)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--levels", type=int, default=3)
     ap.add_argument("--life", action="store_true", help="the jam life, screened against the full loop")
     ap.add_argument("--life-only", action="store_true", help="only the life (no convergence levels)")
     ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--solve", action="store_true", help="the warm jam solve on 1 and n threads, the topology store")
     a = ap.parse_args()
+    if a.solve:
+        solve(max(a.rounds, 1))
+        sys.exit(0)
     if not a.life_only:
         convergence(a.levels)
     if a.life or a.life_only:
