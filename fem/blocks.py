@@ -27,12 +27,12 @@ import scipy.sparse as sp
 from . import threads
 from .assembly import element_blocks
 
-#: Elements per scatter of :func:`stiffness`: their node blocks are held at once (28.8 kB per
-#: HexS2 element, 59 MB), and each batch's scatter returns a whole global block array.
-#: Measured, the whole stiffness in a fresh process (docs/benchmarks.md 2026-12-16): 137.6k-DOF
-#: turn (9,600 elements) 0.51-0.60 s in batches of 2,048, 0.76-1.26 s of 4,096, 0.69-1.07 s in
-#: one, 0.70-1.45 s of 512-1,024 (fresh memory is what a cold process pays for: page faults);
-#: 39.8k DOFs (2,400 elements) 0.11-0.19 s of 2,048 and 0.11 s in one.
+#: Formerly the elements per scatter of :func:`stiffness` (their node blocks held at once, 28.8 kB
+#: per HexS2 element): measured, the whole stiffness in a fresh process (docs/benchmarks.md
+#: 2026-12-16) of the 137.6k-DOF turn took 0.51-0.60 s in batches of 2,048, 0.76-1.26 s of 4,096.
+#: Since 2026-12-19 each pass of :data:`SCATTER_PASS` elements is scattered while in cache, so the
+#: element blocks held are a pass's only; one range per thread (``fem.threads``), each summing its
+#: passes into one global array. Kept as the bound of a range (the tests split small models with it).
 BATCH = 2048
 #: Elements whose node blocks :func:`stiffness` computes and scatters in one pass (their blocks,
 #: 29 kB per HexS2 element, stay in cache between the two).
@@ -273,12 +273,14 @@ def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
     return UpperScatter(upper, columns, lands[hit].astype(np.int32), per_element)
 
 
-def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int = BATCH,
+def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int | None = None,
               scatter_pass: int | None = None) -> sp.bsr_matrix:
-    """Global stiffness as node blocks (BSR): ``fem.assembly.element_blocks`` of at most ``chunk``
-    elements at a time (:data:`BATCH`), scattered by :meth:`BlockPattern.scatter` (or, for an
-    :class:`UpperScatter`, the reduced upper block triangle); the element ranges run on
-    ``fem.threads``' threads (each range's scatter is a whole global block array, summed here)."""
+    """Global stiffness as node blocks (BSR): one range of elements per ``fem.threads`` thread (ranges
+    of at most ``chunk`` elements if given), each in passes of :data:`SCATTER_PASS` elements whose
+    node blocks (``fem.assembly.element_blocks``) are scattered by :meth:`BlockPattern.scatter` (or,
+    for an :class:`UpperScatter`, into the reduced upper block triangle) into the range's one global
+    block array; the ranges' arrays are summed here, in range order (the same sums on any machine
+    with the same number of threads)."""
     nel = basis.dx.shape[0]
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
@@ -292,14 +294,15 @@ def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int =
         # each pass's element blocks are scattered while in cache, into the range's one global array
         out = np.zeros((nnz, 3, 3))
         step = SCATTER_PASS if scatter_pass is None else scatter_pass
-        buf = np.empty((min(step, hi - lo), nb, nb, 3, 3))
+        buf = np.empty((max(1, min(step, hi - lo)), nb, nb, 3, 3))
         for a in range(lo, hi, step):
             b = min(hi, a + step)
             pattern.scatter(a, element_blocks(grads_all[:, :, a:b], basis.dx[a:b], lam_e[a:b], mu_e[a:b],
                                               out=buf[:b - a]), out=out)
         return out
 
-    parts = threads.run(part, threads.ranges(nel, chunk))  # element ranges on fem.threads' threads
+    # one range per thread (each holds one global array: ``chunk`` splits further, e.g. the tests')
+    parts = threads.run(part, threads.ranges(nel, nel if chunk is None else chunk))
     out = parts[0]
     for p in parts[1:]:
         out += p
