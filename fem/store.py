@@ -110,24 +110,24 @@ MAGIC = b"FLSTORE1"
 ALIGN = 64
 
 
-def _pack(arrays: dict[str, np.ndarray]) -> bytes:
-    items, offset = [], 0
-    blobs = []
+def _write(fh, arrays: dict[str, np.ndarray]) -> None:
+    """Write ``arrays`` to ``fh`` in the layout above, each straight from its own memory."""
+    items, offset, data = [], 0, []
     for key, value in arrays.items():
         a = np.asarray(value, order="C")  # (not ascontiguousarray: it makes a 0-d array 1-d)
         offset = -(-offset // ALIGN) * ALIGN
         items.append({"name": key, "dtype": a.dtype.str, "shape": list(a.shape), "offset": offset})
-        blobs.append((offset, a.tobytes()))
+        data.append((offset, a))
         offset += a.nbytes
     header = json.dumps(items).encode()
     start = -(-(len(MAGIC) + 8 + len(header)) // ALIGN) * ALIGN
-    out = bytearray(start + offset)
-    out[:len(MAGIC)] = MAGIC
-    out[len(MAGIC):len(MAGIC) + 8] = len(header).to_bytes(8, "little")
-    out[len(MAGIC) + 8:len(MAGIC) + 8 + len(header)] = header
-    for off, b in blobs:
-        out[start + off:start + off + len(b)] = b
-    return bytes(out)
+    fh.write(MAGIC + len(header).to_bytes(8, "little") + header)
+    at = len(MAGIC) + 8 + len(header)
+    for off, a in data:
+        fh.write(b"\0" * (start + off - at))
+        if a.nbytes:
+            fh.write(a.reshape(-1).view(np.uint8).data)
+        at = start + off + a.nbytes
 
 
 def _unpack(buf) -> dict[str, np.ndarray]:
@@ -156,7 +156,7 @@ def save(kind: str, parts: tuple, arrays: dict[str, np.ndarray]) -> bool:
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as fh:
-                fh.write(_pack(arrays))
+                _write(fh, arrays)
             os.replace(tmp, folder / name(kind, parts))
         except BaseException:
             os.unlink(tmp)
