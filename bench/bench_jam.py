@@ -101,9 +101,17 @@ def solve(rounds: int) -> None:
     for k in range(3):
         model.evaluate(r, t * (1 - 0.01 * k))  # warm: topology, PARDISO's analysis, the allocator
     n = threads.count()
-    fm, spec = model.flight_mesh, analysis.element_spec("HexS2")
-    os.environ[store.ENV] = tempfile.mkdtemp(prefix="flightlife-bench-store-")
-    analysis._stored_topology(fm, spec)  # written once
+    fm = model.flight_mesh
+    folder = tempfile.mkdtemp(prefix="flightlife-bench-store-")
+
+    def topology_from(where: str) -> float:  # the jam turn's topology: built (store off) or read back
+        os.environ[store.ENV] = where
+        analysis.TOPOLOGIES.clear()
+        t0 = time.perf_counter()
+        analysis.topology(fm, "HexS2", "open")
+        return time.perf_counter() - t0
+
+    topology_from(folder)  # written once
     got = {"solve_1_thread_s": [], f"solve_{n}_threads_s": [], "topology_built_s": [], "topology_read_s": []}
     for i in range(rounds):
         row = {}
@@ -113,12 +121,8 @@ def solve(rounds: int) -> None:
             model.evaluate(r, t * (0.97 - 0.001 * i))
             row[f"solve_{k}_thread{'s' if k > 1 else ''}_s"] = time.perf_counter() - t0
         threads.limit(None)
-        t0 = time.perf_counter()
-        analysis._build_topology(fm, spec, "open", None)
-        row["topology_built_s"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        analysis._stored_topology(fm, spec)
-        row["topology_read_s"] = time.perf_counter() - t0
+        row["topology_built_s"] = topology_from("off")
+        row["topology_read_s"] = topology_from(folder)
         for key, v in row.items():
             got[key].append(v)
         print(json.dumps({"bench": "jam_solve", "round": i, **row}), flush=True)
