@@ -22,8 +22,8 @@ from .constraints import match_periodic, rotation_z, transformation
 from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
 from .cells import Numbering, cell_values
-from .facets import facet_values
-from .loads import Loads, body_load, edge_load, facet_load
+from .facets import facet_points, facet_reference, facet_values, geometry_values, subset
+from .loads import Loads, body_load, edge_load, facet_load, patch_facets
 from .material import Material
 from .meshlike import FlightMeshLike, HelicoidGeometry, underside_z
 from .recovery import cauchy_stress, displacement_gradient, flat_gradients, max_principal, vertex_average, von_mises
@@ -267,15 +267,15 @@ def _angles(x: np.ndarray, start_rad: float, geometry: HelicoidGeometry, t_mid: 
 
 
 def load_vector(flight_mesh: FlightMeshLike, basis, spec: ElementSpec, material: Material, loads: Loads):
-    """Global load vector (3 N,), element body loads (or None), carrying-face loads and their basis."""
+    """Global load vector (3 N,), element body loads (or None), carrying-face loads and their facet
+    values (:func:`carrying_values`: with a contact patch alone, only the facets it loads)."""
     mesh = flight_mesh.mesh
     g = flight_mesh.geometry
-    edofs = assembly.vector_dofs(basis.element_dofs)
     f = np.zeros(3 * basis.N)
     fe_body = body_load(basis, loads, material.density_kg_per_m3)
     if fe_body is not None:
-        np.add.at(f, edofs.ravel(), fe_body.ravel())
-    fb = facet_values(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
+        np.add.at(f, assembly.vector_dofs(basis.element_dofs).ravel(), fe_body.ravel())
+    fb = carrying_values(mesh, spec, loads, g)
     fe_face = facet_load(fb, loads, g)
     np.add.at(f, assembly.vector_dofs(fb.element_dofs).ravel(), fe_face.ravel())
     if loads.edge_line_load_n_per_m is not None:
@@ -283,6 +283,20 @@ def load_vector(flight_mesh: FlightMeshLike, basis, spec: ElementSpec, material:
         fe_edge = edge_load(fo, loads, float(flight_mesh.extent_rad), g)
         np.add.at(f, assembly.vector_dofs(fo.element_dofs).ravel(), fe_edge.ravel())
     return f, fe_body, fe_face, fb
+
+
+def carrying_values(mesh, spec: ElementSpec, loads: Loads, geometry: HelicoidGeometry):
+    """The facet values (``fem.facets.FacetValues``) of the carrying face that ``loads`` load: every
+    facet, or with a contact patch alone (no traction, no uniform pressure) only the facets with a
+    quadrature point inside the patch (``fem.loads.patch_facets``), the others' traction being exactly
+    zero; picked on the quadrature points of the face's cached reference (its forward map only).
+    The load vector is the whole face's to round-off (tests/test_fem_patch.py). Measured on the jam
+    scene's open turn (docs/benchmarks.md 2026-12-19): 6 of the 320 carrying facets, the load vector
+    0.32 against 2.2 ms."""
+    ref = facet_reference(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
+    if loads.patch is not None and loads.traction is None and loads.uniform_pressure_pa is None:
+        ref = subset(ref, patch_facets(facet_points(mesh, ref), loads.patch, geometry))
+    return geometry_values(mesh, ref)
 
 
 def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: str = "helical",

@@ -66,6 +66,11 @@ class FacetValues:
         return [(self.ref.phi[a],) for a in range(self.ref.phi.shape[0])]
 
     @property
+    def values(self) -> np.ndarray:
+        """The basis values (nb, nf, nq) at once (``basis`` builds a list of all of them per access)."""
+        return self.ref.phi
+
+    @property
     def Nbfun(self) -> int:  # noqa: N802 - skfem's name
         return self.ref.phi.shape[0]
 
@@ -145,9 +150,33 @@ def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.
     return y, np.linalg.norm(np.cross(ds, dt, axis=0), axis=0), (first, back.reshape(-1))
 
 
+def subset(ref: FacetReference, keep: np.ndarray) -> FacetReference:
+    """The facets ``keep`` (a mask or indices over ``ref.find``) of ``ref``: every per-facet field
+    indexed, the quadrature shared. A few facets of a cached reference (``fem.analysis.load_vector``:
+    the carrying facets under a contact patch) without building a reference of their own."""
+    k = np.asarray(keep)
+    return FacetReference(find=ref.find[k], tind=ref.tind[k], X=ref.X, W=ref.W, Y=ref.Y[:, k],
+                          n_ref=ref.n_ref[:, k], phi=ref.phi[:, k], element_dofs=ref.element_dofs[:, k],
+                          nodes=ref.nodes[:, k], geo_n=ref.geo_n[:, k], geo_dn=ref.geo_dn[:, :, k],
+                          area_ratio=ref.area_ratio[k])
+
+
+def facet_points(mesh, ref: FacetReference) -> np.ndarray:
+    """The facets' quadrature points (dim, nf, nq) on ``mesh``'s current geometry: the parent's forward
+    map only (no Jacobian), as in :func:`geometry_values` (to round-off), by one batched product per
+    facet, (dim x nv) times (nv x nq): measured on the jam scene's 320 carrying facets 0.11 against
+    0.26 ms for the einsum (docs/benchmarks.md 2026-12-19)."""
+    x = np.matmul(mesh.p[:, ref.nodes].transpose(2, 0, 1), ref.geo_n.transpose(1, 0, 2))  # (nf, dim, nq)
+    return x.transpose(1, 0, 2)
+
+
 def facet_values(mesh, elem, facets, intorder: int) -> FacetValues:
     """Facet quadrature data of ``mesh``'s current geometry (see the module docstring)."""
-    ref = facet_reference(mesh, elem, facets, intorder)
+    return geometry_values(mesh, facet_reference(mesh, elem, facets, intorder))
+
+
+def geometry_values(mesh, ref: FacetReference) -> FacetValues:
+    """The :class:`FacetValues` of the facets of ``ref`` (e.g. a :func:`subset`) on ``mesh``'s geometry."""
     xe = mesh.p[:, ref.nodes]                                 # (dim, nv, nf)
     x = np.einsum("ikf,kfq->ifq", xe, ref.geo_n)
     _, det, inv = gathered_jacobians(xe, ref.geo_dn)          # the parent's map at the facet points

@@ -146,15 +146,25 @@ def unwrapped_offset(x: np.ndarray, centre_angle_rad: float, geometry: HelicoidG
     return d
 
 
-def patch_traction(x: np.ndarray, n_out: np.ndarray, dx: np.ndarray, patch: PatchLoad,
-                   geometry: HelicoidGeometry) -> np.ndarray:
-    """Traction vectors (3, ...) of the contact patch (see :class:`PatchLoad`) at face points x."""
+def patch_weight(x: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry) -> np.ndarray:
+    """The patch's bell w = (1 - u^2)(1 - v^2) at points x (3, ...), 0 outside it (:class:`PatchLoad`)."""
     r = np.hypot(x[0], x[1])
     half_r = 0.5 * (patch.outer_radius_m - patch.inner_radius_m)
     u = (r - patch.centre_radius_m) / half_r
     v = unwrapped_offset(x, patch.centre_angle_rad, geometry) / patch.half_angle_rad
-    w = np.clip(1.0 - u * u, 0.0, None) * np.clip(1.0 - v * v, 0.0, None)
-    unit = w * (-n_out + patch.friction * helix_tangent(x, geometry))
+    return np.clip(1.0 - u * u, 0.0, None) * np.clip(1.0 - v * v, 0.0, None)
+
+
+def patch_facets(x: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry) -> np.ndarray:
+    """Which facets (quadrature points x (3, nf, nq)) the patch loads: a point with w > 0 (bool (nf,)).
+    The others' traction is exactly zero, so a load of the patch alone needs only these."""
+    return (patch_weight(x, patch, geometry) > 0.0).any(axis=1)
+
+
+def patch_traction(x: np.ndarray, n_out: np.ndarray, dx: np.ndarray, patch: PatchLoad,
+                   geometry: HelicoidGeometry) -> np.ndarray:
+    """Traction vectors (3, ...) of the contact patch (see :class:`PatchLoad`) at face points x."""
+    unit = patch_weight(x, patch, geometry) * (-n_out + patch.friction * helix_tangent(x, geometry))
     m = resisting_moment(x, unit, dx, geometry)
     if not m > 0.0:
         raise out_of_range("patch", f"{patch.inner_radius_m:g}-{patch.outer_radius_m:g} m at "
@@ -196,7 +206,9 @@ def edge_load(fbasis, loads: Loads, extent_rad: float, geometry: HelicoidGeometr
 
 def _consistent(fbasis, tr: np.ndarray) -> np.ndarray:
     """int phi_a t_i dA per facet: (nf, 3 nb)."""
-    phi = np.stack([np.asarray(fbasis.basis[a][0]) for a in range(fbasis.Nbfun)])  # (nb, nf, nq)
+    phi = getattr(fbasis, "values", None)  # (nb, nf, nq): fem.facets.FacetValues holds them stacked
+    if phi is None:
+        phi = np.stack([np.asarray(fbasis.basis[a][0]) for a in range(fbasis.Nbfun)])
     fe = np.einsum("afq,ifq,fq->fai", phi, tr, fbasis.dx)
     return fe.reshape(fe.shape[0], -1)
 

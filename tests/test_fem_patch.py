@@ -73,3 +73,41 @@ def test_patch_off_the_mesh_is_refused():
     sm = sector(pitch=H, t=0.008, extent_deg=30.0, nr=4, nc=4, nl=1)
     with pytest.raises(FemError, match="patch"):
         fem.solve(sm, fem.Material(), fem.Loads(patch=_patch(centre_deg=180.0)), ends="open")
+
+
+@pytest.mark.parametrize("hand", ["right", "left"])
+@pytest.mark.parametrize("centre_deg, inner, outer", [
+    (15.5, 0.085, 0.097),   # straddles element boundaries in both directions
+    (15.0, 0.09, 0.10),     # exactly the outermost radial element (the jam's spread patch), centred on a node
+    (0.3, 0.021, 0.1),      # the whole width, cut by the start face
+])
+def test_patch_load_on_its_facets_equals_the_whole_face(hand, centre_deg, inner, outer):
+    """fem.analysis.load_vector evaluates a patch alone on the facets it loads only: the load vector,
+    its resultant and moment are the whole carrying face's to round-off, and the clamp takes it all."""
+    from fem import assembly
+    from fem.analysis import carrying_values, load_vector
+    from fem.elements import element_spec
+    from fem.facets import facet_values
+    from fem.loads import facet_load
+    from skfem import Basis
+
+    sm = sector(pitch=H, t=0.008, extent_deg=30.0, nr=8, nc=30, nl=1, handedness=hand)
+    mesh, spec = sm.mesh, element_spec("HexS2")
+    patch = PatchLoad(centre_angle_rad=math.radians(centre_deg), half_angle_rad=math.radians(1.7),
+                      inner_radius_m=inner, outer_radius_m=outer, torque_nm=T, friction=MU)
+    loads = fem.Loads(patch=patch)
+    b = Basis(mesh, spec.make(), intorder=spec.intorder)
+    f, _, fe_face, fb = load_vector(sm, b, spec, fem.Material(), loads)
+    whole = facet_values(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
+    fe_whole = facet_load(whole, loads, sm.geometry)
+    f_whole = np.zeros(3 * b.N)
+    np.add.at(f_whole, assembly.vector_dofs(whole.element_dofs).ravel(), fe_whole.ravel())
+    assert 0 < fb.dx.shape[0] < whole.dx.shape[0]
+    np.testing.assert_allclose(f, f_whole, rtol=0, atol=1e-13 * np.abs(f_whole).max())
+    loaded = np.abs(fe_whole).sum(axis=1) > 0
+    assert set(whole.ref.find[loaded]) <= set(fb.ref.find)  # every loaded facet is kept
+    assert carrying_values(mesh, spec, fem.Loads(patch=patch, uniform_pressure_pa=1.0),
+                           sm.geometry).dx.shape == whole.dx.shape  # another load: the whole face
+    res = fem.solve(sm, fem.Material(), loads, ends="open")
+    np.testing.assert_allclose(res.reaction_n, -res.applied_load_n, atol=1e-9 * np.linalg.norm(res.applied_load_n))
+    np.testing.assert_allclose(res.reaction_moment_nm, -res.applied_moment_nm, atol=1e-9 * T)
