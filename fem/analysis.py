@@ -26,7 +26,7 @@ from .facets import facet_points, facet_reference, facet_values, geometry_values
 from .loads import Loads, body_load, edge_load, facet_load, patch_facets
 from .material import Material
 from .meshlike import FlightMeshLike, HelicoidGeometry, underside_z
-from .recovery import cauchy_stress, displacement_gradient, flat_gradients, max_principal, vertex_average, von_mises
+from .recovery import cauchy_stress, displacement_gradient, max_principal, vertex_average, von_mises
 from .solvers import solve_spd
 from .weld import WeldStress, linearised
 
@@ -102,6 +102,7 @@ class Topology:
     shaft_facets: np.ndarray
     reduction: blocks.Reduction | None = None  # K_r = T^T K T (or K[free][:, free]) on node blocks
     upper: blocks.UpperScatter | None = None    # open ends: K_r's upper block triangle from the element blocks
+    dof_owner: np.ndarray | None = None         # (2, N): one (element, local DOF) of each scalar DOF
 
     @property
     def element_dofs(self) -> np.ndarray:
@@ -246,7 +247,17 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     shaft_elements = np.flatnonzero(sel.any(axis=0))
     return Topology(spec, ends, n, edofs, pat, t, free, shaft, outer, shaft_elements,
                     sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]), red,
-                    blocks.upper_scatter(pat, red) if ends == "open" else None)
+                    blocks.upper_scatter(pat, red) if ends == "open" else None, dof_owner(basis.element_dofs, n))
+
+
+def dof_owner(element_dofs: np.ndarray, n: int) -> np.ndarray:
+    """(2, n): for each scalar DOF one element holding it and its local index there (of ``element_dofs``
+    (nb, nel)), a consistent pair from the flat position a nel + e."""
+    nb, nel = element_dofs.shape
+    at = np.zeros(n, dtype=np.int64)
+    at[element_dofs.ravel()] = np.arange(nb * nel)
+    local, element = np.divmod(at, nel)
+    return np.stack([element, local])
 
 
 def _facet_dofs(basis, facets) -> np.ndarray:
@@ -365,7 +376,7 @@ def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Mater
         weld_bending_pa=weld.bending_pa, away_offset_m=2.0 * t_root,
         displacement_m=uu[:flight_mesh.mesh.nvertices].copy(), weld=weld,
         applied_load_n=f.reshape(-1, 3).sum(axis=0), reaction_n=r_sh.sum(axis=0),
-        applied_moment_nm=np.cross(basis.doflocs.T, f.reshape(-1, 3)).sum(axis=0),
+        applied_moment_nm=applied_moment(basis, topo, f),
         reaction_moment_nm=np.cross(x_sh, r_sh).sum(axis=0))
     if not fields:
         return {**out, **dict.fromkeys(FIELD_VALUES, math.nan), **dict.fromkeys(FIELD_ARRAYS)}
@@ -443,8 +454,8 @@ def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face,
     open model's K is never assembled: ``fem.blocks.UpperScatter``)."""
     se = topo.shaft_elements
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
-    qe = element_forces(assembly.scalar_gradients(basis, se), basis.dx[se], u.reshape(-1, 3)[basis.element_dofs[:, se].T],
-                        lam, mu)
+    qe = component_element_forces(shaft_gradients(basis, se), basis.dx[se],
+                                  u.reshape(-1, 3)[basis.element_dofs[:, se].T], lam, mu)
     pos = _shaft_position(topo, basis.dx.shape[0])
     if fe_body is not None:
         qe -= fe_body[se]
@@ -453,7 +464,7 @@ def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face,
     np.add.at(qe, pos[face_el[hit]], -fe_face[hit])
     qe = qe.reshape(se.size, -1, 3)
     el_idx, loc = np.nonzero(topo.shaft_local)
-    return ShaftForces(qe[el_idx, loc], basis.doflocs[:, basis.element_dofs[loc, se[el_idx]]], el_idx)
+    return ShaftForces(qe[el_idx, loc], dof_points(basis, se[el_idx], loc), el_idx)
 
 
 def weld_stress(flight_mesh: FlightMeshLike, topo: Topology, shaft: ShaftForces) -> tuple[WeldStress, float]:
@@ -469,10 +480,56 @@ def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, 
     internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3):
     the same as the element stiffness times the displacement (linear elasticity), without forming
     the (3 nb)^2 matrices. ``grads`` (nel, nq, nb, 3) (``assembly.scalar_gradients``), ``dx`` (nel, nq)."""
-    sig = cauchy_stress(displacement_gradient(grads, u_local), lam, mu)  # symmetric: [e, q, i, j] = [e, q, j, i]
-    sw = (sig * dx[:, :, None, None]).reshape(grads.shape[0], -1, 3)        # [e, (q, j), i]
-    # one batched product per element (0.5 against 0.77 ms for the einsum on the jam scene's 80 shaft elements)
-    return np.matmul(flat_gradients(grads), sw).reshape(grads.shape[0], -1)
+    nel, nq, nb, dim = grads.shape
+    return component_element_forces(grads.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq), dx, u_local, lam, mu)
+
+
+def component_element_forces(g: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
+    """:func:`element_forces` from the gradients by component, g[e, a, (j, q)] = dphi_a/dx_j at point q
+    (:func:`shaft_gradients`), one (nb x 3 nq) matrix per element that both batched products read:
+    H[e, i, (j, q)] = u_e^T g_e, then q_e = g_e S_e with S[e, (j, q), i] = w_q sigma_ij."""
+    nel, nb, m = g.shape
+    h = np.matmul(u_local.transpose(0, 2, 1), g).reshape(nel, 3, 3, -1).transpose(0, 3, 1, 2)  # [e, q, i, j]
+    sig = cauchy_stress(h, lam, mu)                                              # symmetric in i, j
+    sw = (sig * dx[:, :, None, None]).transpose(0, 3, 1, 2).reshape(nel, m, 3)  # [e, (j, q), i]
+    return np.matmul(g, sw).reshape(nel, -1)
+
+
+def shaft_gradients(basis, elements: np.ndarray) -> np.ndarray:
+    """The scalar gradients of ``elements`` by component (nel, nb, 3 nq), [e, a, (j, q)]
+    (:func:`component_element_forces`): from a ``fem.cells.CellValues``' (nb, 3, nel, nq) one gather of
+    runs of nq values (a stock basis: ``assembly.scalar_gradients`` first). Measured on the jam scene's
+    80 shaft elements (docs/benchmarks.md 2026-12-19): 0.15 against 0.55 ms for ``scalar_gradients``'
+    copy and the (nb x nq 3) layout ``fem.recovery.flat_gradients`` copied from it."""
+    g = getattr(basis, "grads", None)
+    if g is None:
+        gr = assembly.scalar_gradients(basis, elements)  # (nel, nq, nb, 3)
+        nel, nq, nb, dim = gr.shape
+        return gr.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq)
+    nb, dim, _, nq = g.shape
+    return g.transpose(2, 0, 1, 3)[elements].reshape(len(elements), nb, dim * nq)
+
+
+def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """Locations (dim, m) of the local DOFs ``local`` of ``elements`` (m,): the geometric map at the
+    element's reference DOF points (``fem.cells.CellValues.doflocs`` for those DOFs only, to round-off;
+    a stock basis: its ``doflocs``). Measured on the jam turn: the 80 shaft elements' DOFs 0.05 ms
+    against 0.48 ms for every DOF's location."""
+    ref = getattr(basis, "ref", None)
+    if ref is None or not hasattr(basis, "p"):
+        return basis.doflocs[:, basis.element_dofs[local, elements]]
+    xe = basis.p[:, basis.t[:, elements]]                       # (dim, nv, m)
+    return np.einsum("ikm,km->im", xe, ref.geo_at_dofs[:, local])
+
+
+def applied_moment(basis, topo: Topology, f: np.ndarray) -> np.ndarray:
+    """The moment of the load vector about the origin, sum_d x_d x f_d (3,), over the loaded DOFs only
+    (a contact patch loads a few dozen of the turn's 3,584), each located in one of its elements
+    (``Topology.dof_owner``, :func:`dof_points`)."""
+    f3 = f.reshape(-1, 3)
+    d = np.unique(np.flatnonzero(f) // 3)
+    x = dof_points(basis, topo.dof_owner[0, d], topo.dof_owner[1, d])
+    return np.cross(x.T, f3[d]).sum(axis=0)
 
 
 def _shaft_position(topo: Topology, n_elements: int) -> np.ndarray:

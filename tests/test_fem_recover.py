@@ -75,3 +75,28 @@ def test_a_kept_pardiso_analysis_solves_new_values_of_the_pattern_as_a_fresh_sol
     u2 = solvers.solve_spd(k2, np.ones(3 * m + 3), "pardiso")[0]
     assert np.abs(k2 @ u2 - 1.0).max() <= 1e-10
     assert solvers.KEPT.key not in keys
+
+
+def test_dof_points_of_their_owners_are_the_dof_locations():
+    """fem.analysis.dof_points (the reactions' and the applied moment's DOF locations) at each DOF's
+    owner (Topology.dof_owner) equals CellValues.doflocs, and the shaft elements' gradients by
+    component give skfem-layout element forces to round-off."""
+    from fem import assembly
+    from fem.analysis import component_element_forces, dof_points, element_forces, shaft_gradients, topology
+    from fem.cells import cell_values
+    from fem.elements import element_spec
+    from test_fem_support import sector
+
+    sm = sector(pitch=0.15, t=0.008, extent_deg=20.0, nr=3, nc=4, nl=2)
+    spec = element_spec("HexS2")
+    topo = topology(sm, "HexS2", "open")
+    b = cell_values(sm.mesh, spec.make(), topo.element_dofs, topo.n_scalar, intorder=spec.intorder)
+    owner = topo.dof_owner
+    assert np.array_equal(b.element_dofs[owner[1], owner[0]], np.arange(topo.n_scalar))
+    np.testing.assert_allclose(dof_points(b, owner[0], owner[1]), b.doflocs, rtol=0, atol=1e-15)
+    u = np.random.default_rng(3).standard_normal((topo.n_scalar, 3)) * 1e-4
+    se = topo.shaft_elements
+    ul = u[b.element_dofs[:, se].T]
+    q = component_element_forces(shaft_gradients(b, se), b.dx[se], ul, 80e9, 80e9)
+    ref = element_forces(assembly.scalar_gradients(b, se), b.dx[se], ul, 80e9, 80e9)
+    np.testing.assert_allclose(q, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
