@@ -302,8 +302,8 @@ def carrying_values(mesh, spec: ElementSpec, loads: Loads, geometry: HelicoidGeo
     quadrature point inside the patch (``fem.loads.patch_facets``), the others' traction being exactly
     zero; picked on the quadrature points of the face's cached reference (its forward map only).
     The load vector is the whole face's to round-off (tests/test_fem_patch.py). Measured on the jam
-    scene's open turn (docs/benchmarks.md 2026-12-19): 6 of the 320 carrying facets, the load vector
-    0.32 against 2.2 ms."""
+    scene's open turn (docs/benchmarks.md 2026-12-19): 6 of the 320 carrying facets, the whole
+    ``load_vector`` 1.2 against 3.2 ms (the selection itself 0.3 ms)."""
     ref = facet_reference(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
     if loads.patch is not None and loads.traction is None and loads.uniform_pressure_pa is None:
         ref = subset(ref, patch_facets(facet_points(mesh, ref), loads.patch, geometry))
@@ -513,8 +513,8 @@ def shaft_gradients(basis, elements: np.ndarray) -> np.ndarray:
 def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
     """Locations (dim, m) of the local DOFs ``local`` of ``elements`` (m,): the geometric map at the
     element's reference DOF points (``fem.cells.CellValues.doflocs`` for those DOFs only, to round-off;
-    a stock basis: its ``doflocs``). Measured on the jam turn: the 80 shaft elements' DOFs 0.05 ms
-    against 0.48 ms for every DOF's location."""
+    a stock basis: its ``doflocs``). Measured on the jam turn (docs/benchmarks.md 2026-12-19): the shaft
+    elements' 640 shaft DOF rows 0.16-0.23 against 0.47-0.64 ms for every DOF's location first."""
     ref = getattr(basis, "ref", None)
     if ref is None or not hasattr(basis, "p"):
         return basis.doflocs[:, basis.element_dofs[local, elements]]
@@ -525,7 +525,8 @@ def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
 def applied_moment(basis, topo: Topology, f: np.ndarray) -> np.ndarray:
     """The moment of the load vector about the origin, sum_d x_d x f_d (3,), over the loaded DOFs only
     (a contact patch loads a few dozen of the turn's 3,584), each located in one of its elements
-    (``Topology.dof_owner``, :func:`dof_points`)."""
+    (``Topology.dof_owner``, :func:`dof_points`). Measured on the jam turn (docs/benchmarks.md
+    2026-12-19): 0.14-0.20 against 0.61-0.87 ms for the cross product over every DOF with its location."""
     f3 = f.reshape(-1, 3)
     d = np.unique(np.flatnonzero(f) // 3)
     x = dof_points(basis, topo.dof_owner[0, d], topo.dof_owner[1, d])
