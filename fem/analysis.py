@@ -195,7 +195,7 @@ def _topology_arrays(t: Topology) -> dict:
             "reduction.rot_right": r.rot_right, "reduction.rotation": r.rotation,
             "reduction.one_to_one": np.asarray(r.one_to_one), **_node_pattern_arrays("reduction.reduced", r.reduced),
             "upper.columns": u.columns, "upper.target": u.target, "upper.per_element": np.asarray(u.per_element),
-            **_node_pattern_arrays("upper.upper", u.upper)}
+            **_node_pattern_arrays("upper.upper", u.upper), "dof_owner": t.dof_owner}
 
 
 def _topology_from_arrays(a: dict, spec: ElementSpec) -> Topology:
@@ -207,7 +207,7 @@ def _topology_from_arrays(a: dict, spec: ElementSpec) -> Topology:
     return Topology(spec, "open", int(a["n_scalar"]), a["edofs"], blocks.BlockPattern(_node_pattern(a, "pattern.nodes"),
                                                                                        a["pattern.pos"]),
                     None, a["free"], a["shaft"], a["outer"], a["shaft_elements"], a["shaft_local"], a["shaft_facets"],
-                    red, upper)
+                    red, upper, a["dof_owner"])
 
 
 def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, basis) -> Topology:
