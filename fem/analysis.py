@@ -22,7 +22,7 @@ from .constraints import match_periodic, rotation_z, transformation
 from .elements import ElementSpec, element_spec
 from .errors import FemError, out_of_range
 from .cells import Numbering, cell_values
-from .facets import facet_points, facet_reference, facet_values, geometry_values, subset
+from .facets import facet_areas, facet_points, facet_reference, facet_values, geometry_values, subset
 from .loads import Loads, body_load, edge_load, facet_load, patch_facets
 from .material import Material
 from .meshlike import FlightMeshLike, HelicoidGeometry, underside_z
@@ -560,7 +560,7 @@ def weld_stations(flight_mesh: FlightMeshLike, topo: Topology, t_root: float):
     se = topo.shaft_elements
     extent = float(flight_mesh.extent_rad)
     n_st = 1 if topo.ends != "open" else max(1, int(round(extent * g.inner_radius_m / t_root)))
-    fac_area = facet_values(mesh, _vertex_element(mesh), topo.shaft_facets, 2).dx.sum(axis=1)
+    fac_area = facet_areas(mesh, topo.shaft_facets)
     fac_el = mesh.f2t[0, topo.shaft_facets]
     cen = mesh.p[:, mesh.t[:, se]].mean(axis=1)
     station = np.minimum((_angles(cen, flight_mesh.start_rad, g, 0.5 * t_root) / extent * n_st).astype(int),

@@ -21,6 +21,7 @@ stock ``FacetBasis`` on a morphed mesh to round-off.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from .cache import LruCache, array_key
@@ -185,3 +186,28 @@ def geometry_values(mesh, ref: FacetReference) -> FacetValues:
     # Nanson: da = |det J| |J^-T N_ref| dA_ref; the face-to-facet reference ratio is the topology's
     dx = np.abs(det) * norm * ref.area_ratio * ref.W[None, :]
     return FacetValues(ref=ref, x=x, normals=n / norm, dx=dx)
+
+
+def facet_areas(mesh, facets, intorder: int = 2) -> np.ndarray:
+    """The areas (nf,) of ``facets`` on ``mesh``'s current geometry from their own maps, which are the
+    parents' maps restricted to the faces (module docstring): a triangle's exactly, a bilinear
+    quadrilateral's as sum_q w_q |dx/ds x dx/dt| by the facet rule of degree ``intorder``, the same
+    points and weights as ``facet_values(mesh, ElementHex1(), facets, intorder).dx.sum(axis=1)``, whose
+    Nanson measure it equals to round-off (tests/test_fem_loads.py) without the parents' Jacobians.
+    Measured on the jam scene's 80 shaft facets (docs/benchmarks.md 2026-12-19): 0.14 against 0.29 ms."""
+    x = mesh.p[:, mesh.facets[:, np.asarray(facets)]]  # (dim, nvf, nf)
+    if x.shape[1] == 3:
+        return 0.5 * np.linalg.norm(np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0], axis=0), axis=0)
+    _, w, dn = _quad_rule_gradients(mesh.brefdom, intorder)
+    d = np.einsum("ikf,ksq->isfq", x, dn)              # (dim, 2, nf, nq) dx/ds, dx/dt
+    return np.linalg.norm(np.cross(d[:, 0], d[:, 1], axis=0), axis=0) @ w
+
+
+@lru_cache(maxsize=4)
+def _quad_rule_gradients(refdom, intorder: int):
+    """(points, weights, bilinear ``ElementQuad1`` gradients (4, 2, nq) there) of the facet rule."""
+    from skfem import ElementQuad1
+
+    x_ref, w = quadrature_rule(refdom, intorder)
+    el = ElementQuad1()
+    return x_ref, w, np.stack([el.lbasis(x_ref, k)[1] for k in range(4)])

@@ -180,3 +180,24 @@ def test_cached_facet_values_equal_stock_facetbasis_on_a_morphed_mesh():
     for a in range(fb.Nbfun):
         np.testing.assert_allclose(got.basis[a][0], np.asarray(fb.basis[a][0]), atol=1e-13)
     np.testing.assert_array_equal(got.tind, fb.tind)
+
+
+@pytest.mark.parametrize("kind", ["hex", "tet"])
+def test_facet_areas_equal_the_facet_values_measure_on_a_morphed_mesh(kind):
+    """fem.facets.facet_areas (the weld stations' shaft areas) from the facets' own maps equals the
+    Nanson measure of fem.facets.facet_values on the vertex element, every boundary of a worn mesh."""
+    import mesh as meshpkg
+    from skfem import ElementHex1, ElementTetP1
+
+    from fem.facets import facet_areas, facet_values
+
+    g = meshpkg.FlightGeometry(0.02, 0.1, 0.15)
+    fm = meshpkg.build_flight(g, meshpkg.ThicknessProfile.constant(0.008), extent_deg=30.0, kind=kind,
+                              radial_elements=4, circumferential_elements=3, engine="numpy")
+    worn = meshpkg.morph(fm, meshpkg.ThicknessProfile(np.linspace(0.02, 0.1, 9),
+                                                      np.linspace(0.008, 0.003, 9) ** 1.2 / 0.008 ** 0.2))
+    el = ElementHex1() if kind == "hex" else ElementTetP1()
+    for b in ("shaft", "carrying", "outer", "start"):
+        f = worn.mesh.boundaries[b]
+        ref = facet_values(worn.mesh, el, f, 2).dx.sum(axis=1)
+        np.testing.assert_allclose(facet_areas(worn.mesh, f), ref, rtol=1e-14, err_msg=b)
