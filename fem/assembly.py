@@ -31,11 +31,14 @@ def scalar_gradients(basis, elements: np.ndarray | None = None) -> np.ndarray:
     return np.ascontiguousarray(g.transpose(2, 3, 0, 1))
 
 
-#: Elements per pass of :func:`element_blocks`: its temporaries (about 60 kB per HexS2 element)
-#: stay in one core's cache (2 MB L2 on the benchmark machine). Measured on the 39.8k-DOF turn
-#: (2,400 HexS2 elements, docs/benchmarks.md 2026-12-16): 16-256 elements per pass all took
-#: 0.11-0.13 s for the whole stiffness, where one pass over 4,096 elements of the former kernel
-#: (60 x 60 element matrices, then two index permutations of them) took 0.33-0.45 s.
+#: Elements per pass of :func:`element_blocks`: its work array (the 9 component products, 29 kB per
+#: HexS2 element) stays in one core's cache. Measured on the 39.8k-DOF turn (2,400 HexS2 elements,
+#: docs/benchmarks.md 2026-12-16): 16-256 elements per pass all took 0.11-0.13 s for the whole stiffness,
+#: where one pass over 4,096 elements of the former kernel (60 x 60 element matrices, then two index
+#: permutations of them) took 0.33-0.45 s. The in-place kernel in one call over the jam scene's 640-element
+#: open turn (docs/benchmarks.md 2026-12-19, 40 interleaved rounds): chunks of 16, 32, 64, 128, 256
+#: elements 0.82, 0.73, 0.71, 0.75, 0.83 of the former kernel's time (``fem.blocks.stiffness`` calls
+#: it on passes of 64, one chunk each).
 CACHE_CHUNK = 64
 
 
@@ -49,37 +52,59 @@ def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray |
     ``lam``, ``mu`` scalars or per-element arrays (nel,).
 
     K_e[a i, b j] = sum_q w_q (lam G_ai G_bj + mu G_aj G_bi + mu delta_ij G_ak G_bk). With
-    T_ij[a, b] = sum_q w_q G_ai G_bj (6 batched products; T_ji = T_ij^T):
-    K_ii = (lam + mu) T_ii + mu (T_00 + T_11 + T_22), K_ij = lam T_ij + mu T_ij^T, K_ji = K_ij^T,
-    each written contiguously into a (c, 3, 3, nb, nb) work array and moved into ``out`` in one strided
-    copy, :data:`CACHE_CHUNK` elements at a time (no permutation copy of a whole (nel, 3 nb, 3 nb)
-    array). Measured on the jam scene's 640-element open turn (docs/benchmarks.md 2026-12-16): 0.0145
-    against 0.018 s for writing each component pair straight into the strided node blocks.
+    T_ij[a, b] = sum_q w_q G_ai G_bj (6 batched products of the gradients as they are, no copy;
+    T_ji = T_ij^T): K_ii = (lam + mu) T_ii + mu (T_00 + T_11 + T_22), K_ij = lam T_ij + mu T_ij^T,
+    K_ji = K_ij^T, each computed in place in a component-major (3, 3, c, nb, nb) work array, which one
+    transposition, (9, c nb^2) to (c nb^2, 9), moves into ``out``: :data:`CACHE_CHUNK` elements at a
+    time. The same operations on the same numbers as the former kernel (the blocks equal it to the bit),
+    which made each component pair in a fresh temporary, wrote it into a (c, 3, 3, nb, nb) work array and
+    moved that with one 5-d strided copy, after copying the gradients into a (3, c, nb, nq) array.
+    Measured on the jam scene's 640-element open turn (docs/benchmarks.md 2026-12-19, interleaved in one
+    process, 40 rounds): 14.2 against 18.2 ms (0.78), each in the passes ``fem.blocks.stiffness`` calls it
+    on (64 elements, formerly 32); the whole stiffness 0.81 of its time on one thread, 0.82 on two.
     """
     nb, dim, nel, _ = grads.shape
+    nb2 = nb * nb
     lam_e = np.broadcast_to(np.asarray(lam, dtype=float), (nel,))
     mu_e = np.broadcast_to(np.asarray(mu, dtype=float), (nel,))
     if out is None:
         out = np.empty((nel, nb, nb, dim, dim))
-    work = np.empty((min(nel, CACHE_CHUNK), dim, dim, nb, nb))  # component-major: contiguous writes
+    if nel == 0:
+        return out
+    res = out if out.flags.c_contiguous else np.empty(out.shape)
+    flat = res.reshape(nel * nb2, dim * dim)
+    work = np.empty((dim, dim, min(nel, CACHE_CHUNK), nb, nb))  # component-major: contiguous passes
     for lo in range(0, nel, CACHE_CHUNK):  # blocks of elements, vectorised within each
         hi = min(nel, lo + CACHE_CHUNK)
-        g = np.ascontiguousarray(grads[:, :, lo:hi].transpose(1, 2, 0, 3))  # (3, c, nb, nq)
-        gw = g * dx[lo:hi, None, :]
-        t = {(i, j): np.matmul(gw[i], g[j].transpose(0, 2, 1)) for i in range(dim) for j in range(i, dim)}
-        la, m = lam_e[lo:hi, None, None], mu_e[lo:hi, None, None]
-        ms = m * sum(t[i, i] for i in range(dim))
-        w = work[:hi - lo]
+        g = grads[:, :, lo:hi]
+        gw = g * dx[lo:hi]  # in grads' memory order (np.multiply's order "K")
+        w = work[:, :, :hi - lo]
         for i in range(dim):
-            np.multiply(t[i, i], la + m, out=w[:, i, i])
-            w[:, i, i] += ms
-            for j in range(i + 1, dim):
-                k = w[:, i, j]
-                np.multiply(t[i, j], la, out=k)
-                k += m * t[i, j].transpose(0, 2, 1)
-                w[:, j, i] = k.transpose(0, 2, 1)
-        out[lo:hi] = w.transpose(0, 3, 4, 1, 2)  # one strided pass into the node-block layout
+            for j in range(i, dim):
+                np.matmul(gw[:, i].transpose(1, 0, 2), g[:, j].transpose(1, 2, 0), out=w[i, j])
+        _combine(w, lam_e[lo:hi, None, None], mu_e[lo:hi, None, None])
+        np.copyto(flat[lo * nb2:hi * nb2], w.reshape(dim * dim, -1).T)  # one pass into the node blocks
+    if res is not out:
+        out[...] = res
     return out
+
+
+def _combine(w: np.ndarray, la: np.ndarray, m: np.ndarray) -> None:
+    """The node blocks' components from the products T_ij (i <= j) in ``w`` (3, 3, c, nb, nb), in place:
+    K_ii = (lam + mu) T_ii + mu tr T, K_ij = lam T_ij + mu T_ij^T, K_ji = K_ij^T (``la``, ``m`` (c, 1, 1))."""
+    dim = w.shape[0]
+    ms = w[0, 0] + w[1, 1]
+    for i in range(2, dim):
+        ms += w[i, i]
+    ms *= m
+    for i in range(dim):
+        for j in range(i + 1, dim):
+            np.multiply(w[i, j].transpose(0, 2, 1), m, out=w[j, i])  # mu T_ij^T
+            w[i, j] *= la
+            w[i, j] += w[j, i]
+            np.copyto(w[j, i], w[i, j].transpose(0, 2, 1))
+        w[i, i] *= la + m
+        w[i, i] += ms
 
 
 def element_stiffness(grads: np.ndarray, dx: np.ndarray, lam, mu) -> np.ndarray:

@@ -35,8 +35,11 @@ from .assembly import element_blocks
 #: passes into one global array. Kept as the bound of a range (the tests split small models with it).
 BATCH = 2048
 #: Elements whose node blocks :func:`stiffness` computes and scatters in one pass (their blocks,
-#: 29 kB per HexS2 element, stay in cache between the two).
-SCATTER_PASS = 32
+#: 29 kB per HexS2 element, stay in cache between the two). 64 since ``fem.assembly.element_blocks``
+#: holds one work array per pass: measured on the jam scene's 640-element open turn
+#: (docs/benchmarks.md 2026-12-19), the stiffness in passes of 16, 32, 64, 128 elements took 1.16,
+#: 0.88, 0.75, 0.78 of the former kernel's in passes of 32 on two threads (0.92, 0.81, 0.79, 0.86 on one).
+SCATTER_PASS = 64
 
 
 @dataclass(frozen=True, eq=False)
