@@ -151,12 +151,15 @@ _ONES = np.ones(0)
 
 
 def _ones(n: int) -> np.ndarray:
-    """A read-only array of n ones (the scatter matrix's values), grown as needed."""
+    """A read-only array of n ones (the scatter matrix's values), grown as needed. Thread-safe:
+    each caller slices the array it checked (or made), whatever another thread stores meanwhile."""
     global _ONES
-    if _ONES.size < n:
-        _ONES = np.ones(max(n, 2 * _ONES.size))
-        _ONES.flags.writeable = False
-    return _ONES[:n]
+    ones = _ONES
+    if ones.size < n:
+        ones = np.ones(max(n, 2 * ones.size))
+        ones.flags.writeable = False
+        _ONES = ones
+    return ones[:n]
 
 
 def element_pattern(node_dofs: np.ndarray, n_nodes: int) -> BlockPattern:

@@ -90,3 +90,13 @@ def test_a_forked_child_makes_its_own_pool():
     p.join(30)
     assert p.exitcode == 0
     assert q.get(timeout=5) == [2, 3]
+
+
+def test_the_scatter_values_are_long_enough_for_every_thread():
+    """``blocks._ones`` grown by threads asking for different lengths at once: each gets n ones."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    sizes = [int(s) for s in np.random.default_rng(3).integers(1, 200_000, 400)]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda n: (n, blocks._ones(n)), sizes))
+    assert all(a.size == n and a[-1] == 1.0 and not a.flags.writeable for n, a in got)
