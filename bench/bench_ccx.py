@@ -3,7 +3,8 @@
 One JSON line per (mesh, round, contender); rounds interleave the contenders (A B C A B C),
 so their ratios hold while the shared machine's speed drifts. Every contender runs in a
 fresh process with one thread (``OMP_NUM_THREADS``, ``MKL_NUM_THREADS``,
-``OPENBLAS_NUM_THREADS``, ``CCX_NPROC_EQUATION_SOLVER`` = 1):
+``OPENBLAS_NUM_THREADS``, ``CCX_NPROC_EQUATION_SOLVER`` = 1), and ``fem.store`` off
+(``FLIGHTLIFE_CACHE_DIR=off``: a cold solve builds its topology, as before the store):
 
 - ``ccx``: ``ccx -i`` on the deck of ``fem.inp.write_inp`` (open turn, clamped shaft, 5 kPa),
   the whole process (read, assemble, SPOOLES, stresses, write .dat/.frd); run twice in a row
@@ -42,7 +43,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-              "CCX_NPROC_EQUATION_SOLVER": "1", "CCX_NPROC_STIFFNESS": "1", "CCX_NPROC_RESULTS": "1"}
+              "CCX_NPROC_EQUATION_SOLVER": "1", "CCX_NPROC_STIFFNESS": "1", "CCX_NPROC_RESULTS": "1",
+              # cold means the topology is built: fem.store (an open turn's topology on disk) off
+              "FLIGHTLIFE_CACHE_DIR": "off"}
 MESHES = ("10x2x30", "10x2x60", "10x2x120", "20x4x120")
 
 CHILD = r"""
