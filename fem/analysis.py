@@ -480,8 +480,13 @@ def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, 
     internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3):
     the same as the element stiffness times the displacement (linear elasticity), without forming
     the (3 nb)^2 matrices. ``grads`` (nel, nq, nb, 3) (``assembly.scalar_gradients``), ``dx`` (nel, nq)."""
+    return component_element_forces(_by_component(grads), dx, u_local, lam, mu)
+
+
+def _by_component(grads: np.ndarray) -> np.ndarray:
+    """Gradients (nel, nq, nb, 3) (``assembly.scalar_gradients``) as [e, a, (j, q)] (nel, nb, 3 nq)."""
     nel, nq, nb, dim = grads.shape
-    return component_element_forces(grads.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq), dx, u_local, lam, mu)
+    return grads.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq)
 
 
 def component_element_forces(g: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
@@ -503,9 +508,7 @@ def shaft_gradients(basis, elements: np.ndarray) -> np.ndarray:
     copy and the (nb x nq 3) layout ``fem.recovery.flat_gradients`` copied from it."""
     g = getattr(basis, "grads", None)
     if g is None:
-        gr = assembly.scalar_gradients(basis, elements)  # (nel, nq, nb, 3)
-        nel, nq, nb, dim = gr.shape
-        return gr.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq)
+        return _by_component(assembly.scalar_gradients(basis, elements))
     nb, dim, _, nq = g.shape
     return g.transpose(2, 0, 1, 3)[elements].reshape(len(elements), nb, dim * nq)
 

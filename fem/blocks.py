@@ -27,15 +27,9 @@ import scipy.sparse as sp
 from . import threads
 from .assembly import element_blocks
 
-#: Formerly the elements per scatter of :func:`stiffness` (their node blocks held at once, 28.8 kB
-#: per HexS2 element): measured, the whole stiffness in a fresh process (docs/benchmarks.md
-#: 2026-12-16) of the 137.6k-DOF turn took 0.51-0.60 s in batches of 2,048, 0.76-1.26 s of 4,096.
-#: Since 2026-12-19 each pass of :data:`SCATTER_PASS` elements is scattered while in cache, so the
-#: element blocks held are a pass's only; one range per thread (``fem.threads``), each summing its
-#: passes into one global array. Kept as the bound of a range (the tests split small models with it).
-BATCH = 2048
 #: Elements whose node blocks :func:`stiffness` computes and scatters in one pass (their blocks,
-#: 29 kB per HexS2 element, stay in cache between the two). 64 since ``fem.assembly.element_blocks``
+#: 29 kB per HexS2 element, stay in cache between the two; until 2026-12-19 the blocks of 2,048
+#: elements were held at once and then scattered, 59 MB: docs/benchmarks.md 2026-12-16). 64 since ``fem.assembly.element_blocks``
 #: holds one work array per pass: measured on the jam scene's 640-element open turn
 #: (docs/benchmarks.md 2026-12-19), the stiffness in passes of 16, 32, 64, 128 elements took 1.16,
 #: 0.88, 0.75, 0.78 of the former kernel's in passes of 32 on two threads (0.92, 0.81, 0.79, 0.86 on one).
@@ -103,6 +97,11 @@ class BlockPattern:
     def n(self) -> int:
         return 3 * self.nodes.n
 
+    @property
+    def nnz(self) -> int:
+        """Blocks of the global matrix (what :meth:`scatter` returns)."""
+        return self.nodes.nnz
+
     def bsr(self, blocks: np.ndarray) -> sp.bsr_matrix:
         return sp.bsr_matrix((blocks, self.nodes.indices, self.nodes.indptr), shape=(self.n, self.n))
 
@@ -114,7 +113,7 @@ class BlockPattern:
         (``fem.assembly.element_blocks``), by :func:`add_blocks` (added into ``out`` if given): no
         (3 nb)^2 index array is ever formed."""
         c = element_blocks.shape[0]
-        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nodes.nnz, out=out)
+        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nnz, out=out)
 
 
 def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None,
@@ -248,6 +247,11 @@ class UpperScatter:
     def n(self) -> int:
         return 3 * self.upper.n
 
+    @property
+    def nnz(self) -> int:
+        """Blocks of the triangle (what :meth:`scatter` returns)."""
+        return self.upper.nnz
+
     def bsr(self, blocks: np.ndarray) -> sp.bsr_matrix:
         return sp.bsr_matrix((blocks, self.upper.indices, self.upper.indptr), shape=(self.n, self.n))
 
@@ -256,7 +260,7 @@ class UpperScatter:
         (added into ``out`` if given)."""
         a, b = lo * self.per_element, (lo + element_blocks.shape[0]) * self.per_element
         ptr = self.columns[a:b + 1]
-        return add_blocks(self.target[ptr[0]:ptr[-1]], element_blocks.reshape(-1, 3, 3), self.upper.nnz,
+        return add_blocks(self.target[ptr[0]:ptr[-1]], element_blocks.reshape(-1, 3, 3), self.nnz,
                           ptr - ptr[0], out=out)
 
 
@@ -294,7 +298,7 @@ def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int |
     if grads_all is None:
         grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])  # (nb, 3, nel, nq)
     nb = grads_all.shape[0]
-    nnz = pattern.upper.nnz if isinstance(pattern, UpperScatter) else pattern.nodes.nnz
+    nnz = pattern.nnz
 
     def part(lo: int, hi: int) -> np.ndarray:
         # each pass's element blocks are scattered while in cache, into the range's one global array

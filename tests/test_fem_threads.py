@@ -66,7 +66,7 @@ def test_upper_triangle_on_two_threads_equals_one_thread():
     threads.limit(1)
     one = blocks.stiffness(basis, topo.upper, MAT.lame_lambda_pa, MAT.shear_modulus_pa)
     threads.limit(2)
-    assert len(threads.ranges(288, blocks.BATCH)) == 2
+    assert len(threads.ranges(288, 288)) == 2  # blocks.stiffness: one range per thread, at most nel
     two = blocks.stiffness(basis, topo.upper, MAT.lame_lambda_pa, MAT.shear_modulus_pa)
     np.testing.assert_array_equal(two.indptr, one.indptr)
     np.testing.assert_array_equal(two.indices, one.indices)
