@@ -1,11 +1,11 @@
-"""Calibration of ``cases.budget``: DOFs, peak memory and time of one structural solve against
+"""Calibration of ``cases.scenes.budget``: DOFs, peak memory and time of one structural solve against
 the mesh keys (issue 26, item 4). Each size runs in a fresh process (its peak RSS is its own),
 with the topology store off (a cold build, as a first run sees it).
 
     python bench/bench_budget.py jam 8 16 32      # jam.radial_elements values
     python bench/bench_budget.py turns 10 20 40   # mesh.radial_elements of fem.model = "turns"
 
-Prints one JSON line per size: the estimate (``cases.budget``) next to the measurement.
+Prints one JSON line per size: the estimate (``cases.scenes.budget``) next to the measurement.
 """
 
 from __future__ import annotations
@@ -24,9 +24,9 @@ ROOT = Path(__file__).resolve().parents[1]
 def child(scene: str, n: int) -> dict:
     import numpy as np
 
-    from cases import loader
-    from cases.jam import JamModel, jam_estimate
-    from cases.models import ModelChoice, load_cases, make_model, model_estimate
+    from cases.input import loader
+    from cases.scenes.jam_model import JamModel, jam_estimate
+    from cases.scenes.models import ModelChoice, load_cases, make_model, model_estimate
 
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     if scene == "jam":

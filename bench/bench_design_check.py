@@ -42,10 +42,10 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5)
     args = ap.parse_args()
 
-    from cases import design_metrics as dm
+    from cases.sweep import design_metrics as dm
     from cases.life import run_design
-    from cases.life_quantile import life_at_quantile
-    from cases.loader import load_case
+    from cases.uncertainty.quantile import life_at_quantile
+    from cases.input.loader import load_case
 
     keys = ("wear.coefficient", "wear.hardness_pa")
     for name, overrides in (("lx200", {}), ("lx200 hardfaced", {"hardfacing.enabled": True})):
@@ -55,7 +55,7 @@ def main() -> None:
         jobs = {
             "flight_mass_kg": lambda: dm.flight_mass_kg(case),
             "mass_flow_t_per_h": lambda: dm.mass_flow_t_per_h(case),
-            "power_kw (cases.drive)": lambda: dm.power_kw(case),
+            "power_kw (cases.scenes.drive)": lambda: dm.power_kw(case),
             "jam_margin (one open-turn solve)": lambda: dm.jam_margin(case),
             "life at P5 over K, H_v": lambda: life_at_quantile(case, row, 0.05, keys, 8),
         }

@@ -28,9 +28,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from cases import load_case  # noqa: E402
-from cases.jam import JamModel  # noqa: E402
+from cases.scenes.jam_model import JamModel  # noqa: E402
 from cases.scenes.jam import jam_ladder  # noqa: E402
-from cases.selection import scene_states  # noqa: E402
+from cases.scenes.selection import scene_states  # noqa: E402
 
 LX200 = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
 
@@ -64,7 +64,7 @@ def convergence(levels: int) -> None:
 
 
 def life(rounds: int = 1, kinematics: tuple[str, ...] = ("granular", "paper")) -> None:
-    """The default life with the jam scene, screened (``life.screening``, cases.screening) against
+    """The default life with the jam scene, screened (``life.screening``, cases.scenes.screening) against
     the full loop (every step solved), interleaved in one process, per kinematics; and without the
     jam scene. Each line: compute (s), solve counts per reason and per scene, life and trips."""
     from cases.life import predict_life
@@ -90,7 +90,8 @@ def solve(rounds: int) -> None:
 
     import numpy as np
 
-    from cases import adapters, process
+    from cases.input import adapters
+    from cases.commands import process
     from fem import analysis, store, threads
 
     process.keep_freed_memory()

@@ -26,7 +26,7 @@ def main() -> int:
     args = ap.parse_args()
     t_import = time.perf_counter()
     from cases import load_case
-    from cases.life_report import write_outputs
+    from cases.report.life import write_outputs
     from cases.life import predict_life
     t_import = time.perf_counter() - t_import
     print(json.dumps({"what": "import", "seconds": t_import}))

@@ -18,7 +18,7 @@ run, then medians and ratios.
 ``--set KEY=VALUE`` (repeatable) overrides a case key in both (e.g. ``--set jam.enabled=true``).
 ``--threads one`` (the default) runs every process with one OpenMP / MKL / OpenBLAS thread, as the
 default life's figures were taken; ``--threads cli`` leaves the environment as it is and gives the
-``compute`` process the CLI's own process policy (``cases.process``: the allocator, and OpenBLAS on one
+``compute`` process the CLI's own process policy (``cases.commands.process``: the allocator, and OpenBLAS on one
 thread where the jam scene runs, MKL on its default threads), as a ``flightlife life`` command runs.
 
     python bench/bench_process.py [--rounds 5] [--other /tmp/base] [--case cases/lx200.toml] [--bytecode]

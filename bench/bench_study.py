@@ -21,10 +21,10 @@ import numpy as np
 
 from cases import load_case
 from cases.life import predict_life
-from cases.models import ModelChoice, load_cases, make_model
-from cases.selection import LEVELS, Rung, rung_of, select
-from cases.pareto import pareto_front
-from cases.study import richardson
+from cases.scenes.models import ModelChoice, load_cases, make_model
+from cases.scenes.selection import LEVELS, Rung, rung_of, select
+from cases.report.pareto import pareto_front
+from cases.report.study import richardson
 
 
 def emit(**kw):

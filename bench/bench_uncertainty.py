@@ -45,7 +45,7 @@ def main() -> None:
     ap.add_argument("--k-only", action="store_true", help="only wear.coefficient uncertain")
     a = ap.parse_args()
 
-    from cases.loader import load_case
+    from cases.input.loader import load_case
     from cases.sweep import Backend
     from cases.uncertainty.analysis import life_distribution
 

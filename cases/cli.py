@@ -2,7 +2,7 @@
 
 User errors (any exception whose class sets ``user_error = True``) print one
 line, ``flightlife: error: ...``, and exit with code 2. A model result that cannot
-be a number (``internal_error = True``: a NaN margin, ``cases.life_results.MarginError``)
+be a number (``internal_error = True``: a NaN margin, ``cases.life.results.MarginError``)
 prints one line, ``flightlife: internal error: ...``, and exits 1. Anything else is a
 bug and keeps its traceback.
 """
@@ -89,9 +89,9 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser(argv)
     args = parser.parse_args(argv)
-    from .process import keep_freed_memory
+    from .commands.process import keep_freed_memory
 
-    keep_freed_memory()  # freed large arrays reused by the next solve (cases.process: measured)
+    keep_freed_memory()  # freed large arrays reused by the next solve (cases.commands.process: measured)
     try:
         return int(args._run(args) or 0)
     except KeyboardInterrupt:

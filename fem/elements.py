@@ -43,7 +43,7 @@ REFUSED: dict[str, str] = {
 }
 
 
-#: Opt-in for the model-ladder study only (cases/study.py measures the locking): never offered
+#: Opt-in for the model-ladder study only (cases/report/study.py measures the locking): never offered
 #: to a case, the CLI or the life loop, which keep refusing "TetP1".
 STUDY_TETP1 = "TetP1:study-only"
 STUDY_ONLY: dict[str, ElementSpec] = {STUDY_TETP1: ElementSpec(STUDY_TETP1, "tet", 2, "C3D4", 4)}

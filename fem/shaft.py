@@ -228,7 +228,7 @@ def peak_by_offset(offset_m: np.ndarray, value: np.ndarray) -> tuple[np.ndarray,
     """The largest ``value`` at offset >= c as a staircase in c: (offsets_m, peaks) with the offsets
     falling and the peaks rising, max(value[offset >= c]) = peaks[k] for the last k with
     offsets_m[k] >= c. The peak away from the weld of a thinner root (a smaller edge 2 t) is
-    read off it (``cases.screening``)."""
+    read off it (``cases.scenes.screening``)."""
     o, v = np.ravel(offset_m), np.ravel(value)
     order = np.argsort(-o, kind="stable")
     o, run = o[order], np.maximum.accumulate(v[order])

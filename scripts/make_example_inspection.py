@@ -1,6 +1,6 @@
 """Write cases/lx200_inspection.csv: a synthetic gauge inspection of the default LX-200 flight.
 
-The model's own wear state after ``HOURS`` operating hours (``cases.adapters.wear_setup`` and
+The model's own wear state after ``HOURS`` operating hours (``cases.input.adapters.wear_setup`` and
 ``wear.evolution``, the state the life loop would reach) at nine radii, plus seeded normal gauge
 scatter of ``SCATTER_M``, rounded to the gauge's 0.01 mm and never above the new sheet. Rerun it
 after a change to the default wear model (scripts/regenerate-docs.sh says when), so that the
@@ -17,13 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from cases import load_case
-from cases.adapters import wear_setup
+from cases.input.adapters import wear_setup
 
 HOURS = 700.0
 SCATTER_M = 0.02e-3
 SEED = 700
 RADII_M = np.linspace(0.020, 0.100, 9)
-#: the inspection's calendar date (synthetic; the plan's dates count from it, cases.plan)
+#: the inspection's calendar date (synthetic; the plan's dates count from it, cases.life.plan)
 DATE = "2027-01-20"
 
 HEADER = """\

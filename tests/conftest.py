@@ -25,7 +25,7 @@ def k_case(tmp_path_factory):
     since issue 22) and a lognormal prior of K centred there, factor 3 at 95 % (the inspection tests')."""
     from pathlib import Path
 
-    from cases.loader import load_case
+    from cases.input.loader import load_case
 
     lx200 = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
     p = tmp_path_factory.mktemp("k") / "k.toml"

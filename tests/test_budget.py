@@ -1,5 +1,5 @@
 """A model's DOFs, memory and time are estimated from its mesh keys before it is built, and a model
-above the case's budget says so before it starts (issue 26, item 4; ``cases.budget``).
+above the case's budget says so before it starts (issue 26, item 4; ``cases.scenes.budget``).
 
 Before: ``jam.radial_elements = 200``, inside its range, ran silently for over 5 minutes at about 2 GB.
 """
@@ -11,13 +11,14 @@ import pytest
 
 import fem.analysis
 import mesh
-from cases import budget, loader
+from cases.scenes import budget
+from cases.input import loader
 from cases.cli import main
-from cases.errors import CaseError
-from cases.jam import JamChoice, JamModel, jam_estimate
-from cases.models import ModelChoice, load_cases, make_model, model_estimate
+from cases.input.errors import CaseError
+from cases.scenes.jam_model import JamChoice, JamModel, jam_estimate
+from cases.scenes.models import ModelChoice, load_cases, make_model, model_estimate
 from cases.scenes.jam import jam_ladder
-from cases.selection import LADDER, TURN_LEVELS, Rung
+from cases.scenes.selection import LADDER, TURN_LEVELS, Rung
 
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"
@@ -132,7 +133,7 @@ def test_a_model_above_the_time_budget_warns_once_before_it_runs(capsys, monkeyp
 
 
 def test_the_default_budget_lets_every_model_the_ladders_build_run(capsys, monkeypatch):
-    """The accuracy selection (cases.selection) builds each sector rung and its h/2, each turn rung
+    """The accuracy selection (cases.scenes.selection) builds each sector rung and its h/2, each turn rung
     (its h/2 is estimated on the sector) and each jam rung and its h/2: none may be refused."""
     monkeypatch.setattr(budget, "_WARNED", set())
     c = _case("jam.enabled=true")

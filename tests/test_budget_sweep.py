@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from cases import loader
+from cases.input import loader
 from cases.cli import main
-from cases.jam import JamChoice, jam_estimate
+from cases.scenes.jam_model import JamChoice, jam_estimate
 from cases.sweep import estimate
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,10 +71,10 @@ def test_the_dry_run_of_a_jam_sweep_is_near_its_measured_time(capsys):
 
 def test_a_design_check_counts_the_lives_and_the_jam_solve_its_requirements_run():
     """A design check's extra cost per design (``estimate.requirement_seconds``): one jam solve for
-    ``jam_margin``, and exactly as many lives as ``cases.life_quantile`` runs for the life at a quantile
+    ``jam_margin``, and exactly as many lives as ``cases.uncertainty.quantile`` runs for the life at a quantile
     (counted by a runner that records its calls): none for K and H_v on a plain sheet (both only scale
     time), ``life_samples`` with a hardfacing (whose H_v is not a pure rate key)."""
-    from cases.life_quantile import life_at_quantile
+    from cases.uncertainty.quantile import life_at_quantile
     from cases.sweep.spec import load_sweep
 
     sw = load_sweep(ROOT / "cases" / "sweep_design_check.toml")

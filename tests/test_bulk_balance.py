@@ -33,7 +33,8 @@ RING_OPTIONS = [Kinematics(bulk_rotation="ring", free_surface=s, shell_pressure=
 
 
 def test_lx200_bulk_matches_the_case_file():
-    from cases import adapters, load_case
+    from cases.input import adapters
+    from cases import load_case
 
     assert adapters.bulk(load_case("cases/lx200.toml")) == BULK
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import wear
-from cases import adapters, load_case
+from cases.input import adapters
+from cases import load_case
 from cases.commands.wear import summary
 from wear.bulk_balance import balanced_bulk
 from wear.drive import operating_torque

@@ -1,12 +1,13 @@
-"""Issue 22, item 5: a rolled helicoid's default edge thickness from volume constancy (``cases.rolled``)."""
+"""Issue 22, item 5: a rolled helicoid's default edge thickness from volume constancy (``cases.input.rolled``)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from cases import adapters, load_case
-from cases.errors import CaseError
+from cases.input import adapters
+from cases import load_case
+from cases.input.errors import CaseError
 
 
 def test_lx200_default_is_the_volume_constancy_ratio_of_the_issue():

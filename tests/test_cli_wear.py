@@ -8,7 +8,7 @@ import pytest
 
 import wear
 from cases import load_case
-from cases.adapters import traction_function, wear_case
+from cases.input.adapters import traction_function, wear_case
 from cases.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]

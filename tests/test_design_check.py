@@ -12,8 +12,8 @@ import pandas as pd
 import pytest
 
 from cases.cli import main
-from cases.errors import CaseError
-from cases.requirements import LIMITS
+from cases.input.errors import CaseError
+from cases.input.requirements import LIMITS
 from cases.sweep import Backend, load_sweep, read_results, run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,4 +1,4 @@
-"""The quantities of a design check (cases.design_metrics, cases.life_quantile) against
+"""The quantities of a design check (cases.sweep.design_metrics, cases.uncertainty.quantile) against
 independent computations: closed forms, the mass flux through a section, exact quantiles."""
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, stats
 
-from cases import design_metrics as dm
-from cases.life_quantile import life_at_quantile
-from cases.loader import load_case
-from cases.requirements import parse_requirements
+from cases.sweep import design_metrics as dm
+from cases.uncertainty.quantile import life_at_quantile
+from cases.input.loader import load_case
+from cases.input.requirements import parse_requirements
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -80,7 +80,7 @@ def test_mass_flow_equals_the_flux_through_a_horizontal_section(lx200):
     """Independent: rho int_ri^ra (k(r) / H) v_z(r) 2 pi r dr by adaptive quadrature, the bulk's
     mass crossing a horizontal plane per second (k / H of the annulus at r holds bulk)."""
     import wear
-    from cases import adapters
+    from cases.input import adapters
     from wear.traction import bulk_motion
 
     for speed in (200.0, 400.0):

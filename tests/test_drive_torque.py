@@ -1,4 +1,4 @@
-"""Operating torque and drive power (``wear.drive``, ``cases.drive``) against the FE load.
+"""Operating torque and drive power (``wear.drive``, ``cases.scenes.drive``) against the FE load.
 
 The operating torque per turn, T_turn = 2 pi int (p c r + tau r^2) dr from the wear
 model's traction, must be the moment about the axis of the finite-element load vector of
@@ -23,7 +23,7 @@ import pytest
 
 import fem
 from cases import load_case
-from cases.adapters import traction_function, wear_case
+from cases.input.adapters import traction_function, wear_case
 from cases.cli import main
 from wear.drive import operating_torque, torque_per_turn_nm, traction_break_radii
 from test_fem_support import sector

@@ -11,8 +11,9 @@ import scipy.sparse.linalg as spla
 
 import fem
 from fem import solvers
-from cases import adapters, load_case
-from cases.jam import JamChoice, JamModel
+from cases.input import adapters
+from cases import load_case
+from cases.scenes.jam_model import JamChoice, JamModel
 
 from test_jam import LX200
 

@@ -9,6 +9,11 @@ the modules together) and resolved to the project module it names. The rules:
 - ``fem`` imports no ``wear`` and no ``cases`` (the traction arrives as a callable);
 - nothing outside ``cases`` imports ``cases``, and inside it only the command layer
   (``cases.cli``, ``cases.commands``) imports the command layer;
+- inside ``cases`` the rooms have an order (issue 21 item 5, :data:`ROOMS`): ``input`` < ``scenes`` <
+  ``life`` < ``sweep`` = ``uncertainty`` < ``entry`` < ``report`` < ``commands`` = ``cli`` < the package
+  itself (``cases/__init__.py``, ``cases/moved.py``); no module imports a higher room (the two rooms
+  of one rank may import each other: a sample distribution runs as a sweep, a sweep's design check
+  takes a life quantile; the module graph still has no cycle), and every module is in a room;
 - the module graph has no cycle (a package's ``__init__`` importing its own submodules is
   the one edge that a submodule may not close: it would be a cycle too).
 
@@ -25,6 +30,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("wear", "mesh", "fem", "cases")
 ALLOWED = {"wear": {"wear"}, "mesh": {"mesh"}, "fem": {"fem", "mesh"}, "cases": set(PACKAGES)}
 COMMAND_LAYER = ("cases.cli", "cases.commands")
+#: the rooms of ``cases`` and their rank: an import goes to the same rank or lower (docs/architecture.md)
+ROOMS = {"input": 0, "scenes": 1, "life": 2, "sweep": 3, "uncertainty": 3, "entry": 4, "report": 5,
+         "commands": 6, "cli": 6, "": 7, "moved": 7}
 
 
 def _module_name(path: Path) -> str:
@@ -116,9 +124,9 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
 def test_the_walk_sees_deferred_imports():
     """The walk must see imports inside functions (most of cases/ imports that way)."""
     every, _ = import_graph()
-    assert "cases.life_entry" in every["cases.commands.life"]  # inside run()
-    assert "fem" in every["cases.models"]                    # module level
-    assert "cases.life" in every["cases.life_report"]        # under TYPE_CHECKING
+    assert "cases.entry.life" in every["cases.commands.life"]  # inside run()
+    assert "fem" in every["cases.scenes.models"]                    # module level
+    assert "cases.life" in every["cases.report.life"]        # under TYPE_CHECKING
     assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert find_cycle({"a": {"b"}, "b": set()}) is None
 
@@ -129,6 +137,43 @@ def test_imports_point_one_way():
                  if dst.split(".")[0] not in ALLOWED[src.split(".")[0]]
                  or (dst.startswith(COMMAND_LAYER) and not src.startswith(COMMAND_LAYER)))
     assert bad == []
+
+
+def room(module: str) -> str | None:
+    """The room of a ``cases`` module (``""``: the package itself), None for a module in none."""
+    parts = module.split(".")
+    name = parts[1] if len(parts) > 1 else ""
+    return name if name in ROOMS else None
+
+
+def upward_imports(graph: dict[str, set[str]]) -> list[str]:
+    """Every import inside ``cases`` to a higher room, and every ``cases`` module in no room."""
+    bad = [f"{src}: in no room of {sorted(ROOMS)}" for src in graph
+           if src.split(".")[0] == "cases" and room(src) is None]
+    for src, dsts in graph.items():
+        if src.split(".")[0] != "cases" or room(src) is None:
+            continue
+        for dst in dsts:
+            if dst.split(".")[0] == "cases" and room(dst) is not None and ROOMS[room(dst)] > ROOMS[room(src)]:
+                bad.append(f"{src} ({room(src)}) imports {dst} ({room(dst)}), a higher room")
+    return sorted(bad)
+
+
+def test_the_room_check_sees_an_upward_import():
+    """The check itself, on a synthetic graph: a planted upward import and a stray module fail."""
+    graph = {"cases.input.loader": {"cases.input.schema", "wear"}, "cases.life.loop": {"cases.scenes.models"},
+             "cases.sweep.run": {"cases.uncertainty.sampling"}, "cases.commands.life": {"cases.entry.life"}}
+    assert upward_imports(graph) == []
+    graph["cases.input.loader"].add("cases.uncertainty.distributions")  # the loader's old import back up
+    graph["cases.stray"] = set()
+    assert upward_imports(graph) == [
+        "cases.input.loader (input) imports cases.uncertainty.distributions (uncertainty), a higher room",
+        f"cases.stray: in no room of {sorted(ROOMS)}"]
+
+
+def test_rooms_point_down():
+    every, _ = import_graph()
+    assert upward_imports(every) == []
 
 
 def test_no_import_cycle():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from cases import load_case
-from cases.errors import CaseError
-from cases.inspection import read_inspection
-from cases.outputs import staged_output
+from cases.input.errors import CaseError
+from cases.input.inspection import read_inspection
+from cases.report.outputs import staged_output
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
 

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters
-from cases.inspection import Inspection
-from cases.loader import load_case
+from cases.input import adapters
+from cases.input.inspection import Inspection
+from cases.input.loader import load_case
 from cases.uncertainty.analysis import uncertain_keys
 from cases.uncertainty.runners import thickness_life
 from cases.uncertainty.update import Inspections, posterior, remaining_life

@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters, load_case
+from cases.input import adapters
+from cases import load_case
 from cases.cli import main
-from cases.errors import CaseError
-from cases.inspection import read_inspections
+from cases.input.errors import CaseError
+from cases.input.inspection import read_inspections
 from cases.uncertainty.update import Inspections, fit_rate, fit_warnings, inspection_restart, rate_factor_limit
 
 ROOT = Path(__file__).resolve().parents[1]

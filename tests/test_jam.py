@@ -1,4 +1,4 @@
-"""The jam scene (``cases.jam``): geometry, the model choice per scene, criteria in the life
+"""The jam scene (``cases.scenes.jam_model``): geometry, the model choice per scene, criteria in the life
 loop, the switch where the margins say, the CLI, and CalculiX on the jam deck.
 
 Coarse jam meshes (``COARSE``) keep the tests cheap; the convergence of the patch on finer
@@ -17,10 +17,10 @@ import pytest
 import fem
 from cases import load_case
 from cases.cli import main
-from cases.errors import CaseError
-from cases.jam import JamChoice, JamModel, JamSetup, focus_nodes
+from cases.input.errors import CaseError
+from cases.scenes.jam_model import JamChoice, JamModel, JamSetup, focus_nodes
 from cases.life import predict_life
-from cases.models import ModelChoice
+from cases.scenes.models import ModelChoice
 from cases.scenes import choose_scene
 from cases.scenes.jam import select_jam
 

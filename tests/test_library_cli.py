@@ -11,7 +11,7 @@ import pytest
 
 import cases
 from cases.cli import main
-from cases.outputs import json_text
+from cases.report.outputs import json_text
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted(p.name for p in (ROOT / "cases").glob("*.toml") if not p.name.startswith("sweep"))

@@ -11,7 +11,7 @@ import pytest
 
 from cases import load_case
 from cases.cli import main
-from cases.inspection import Inspection
+from cases.input.inspection import Inspection
 from cases.life import predict_life
 from fem import kirchhoff_coefficients
 
@@ -176,7 +176,7 @@ def test_duty_schedule_life_is_the_time_share_mix(default_run):
 
 
 def _plate():
-    from cases.models import ModelChoice
+    from cases.scenes.models import ModelChoice
 
     return ModelChoice(name="plate")
 
@@ -187,7 +187,7 @@ def test_hardfaced_export_shows_the_overlay_wearing_off(tmp_path):
     the full overlay at the shaft (below the critical radius nothing slides)."""
     import meshio
 
-    from cases.life_report import write_pvd
+    from cases.report.life import write_pvd
 
     hf = load_case(CASES / "lx200_hardfaced.toml", ["model.kinematics=paper"])  # a critical radius
     pred = predict_life(hf, keep_fields=True)

@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters
-from cases.inspection import Inspection
+from cases.input import adapters
+from cases.input.inspection import Inspection
 from cases.life import SECONDS_PER_HOUR, predict_life
-from cases.loader import load_case
+from cases.input.loader import load_case
 from wear.evolution import initial_state, wear_model
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
@@ -94,7 +94,7 @@ def test_helicoid_form_thickness_criterion_is_local():
 def test_inspection_in_the_axial_basis_restarts_as_before():
     """The example inspection as it was before issue 10 (axial), read axially: 825.6 h remaining
     after 700 h, as then."""
-    from cases.inspection import read_inspection
+    from cases.input.inspection import read_inspection
 
     case = load_case(CASES / "lx200.toml", AXIAL)
     insp = read_inspection(Path(__file__).parent / "data" / "lx200_inspection_axial.csv", case)
@@ -108,8 +108,8 @@ def test_inspection_reads_the_gauge_normal_to_the_face(tmp_path):
     """The example file is the normal-basis state at 700 h plus gauge scatter: restarting from it
     gives the life from new within 0.5 %; a reading above the new sheet is refused naming the
     basis; a helicoid form is checked against its own thickness at each radius."""
-    from cases.errors import CaseError
-    from cases.inspection import read_inspection
+    from cases.input.errors import CaseError
+    from cases.input.inspection import read_inspection
 
     case = load_case(CASES / "lx200.toml")  # the example file is the default model's state (scripts/make_example_inspection.py)
     header = (CASES / "lx200_inspection.csv").read_text().split("radius_m")[0]
@@ -137,7 +137,7 @@ def test_axial_outputs_say_axial(tmp_path):
 
     import meshio
 
-    from cases.life_report import write_history, write_pvd, write_summary
+    from cases.report.life import write_history, write_pvd, write_summary
 
     pred = predict_life(load_case(CASES / "lx200.toml", AXIAL), keep_fields=True)
     write_history(pred, tmp_path / "history.csv")

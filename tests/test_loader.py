@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from cases import load_case
-from cases.errors import CaseError
+from cases.input.errors import CaseError
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
@@ -15,7 +15,7 @@ def test_lx200_loads_with_paper_values():
     # Table 2 and Table 4 of the paper
     assert case["flight.inner_radius_m"] == 0.020
     assert case["flight.outer_radius_m"] == 0.100
-    # Table 2's K stays with the paper's model (issue 22: the default kinematics has its own, cases.calibrated)
+    # Table 2's K stays with the paper's model (issue 22: the default kinematics has its own, cases.input.calibrated)
     assert case.with_overrides({"model.kinematics": "paper"})["wear.coefficient"] == pytest.approx(3.685e-4)
     assert case["bulk.flight_friction_angle_deg"] == pytest.approx(21.77)
     assert len(case.duty) == 1 and case.duty[0].share == 1.0

@@ -19,13 +19,13 @@ from hypothesis import strategies as st
 
 import fem.analysis as fa
 from cases import load_case
-from cases.adapters import nominal_thickness
+from cases.input.adapters import nominal_thickness
 from cases.cli import main
-from cases.jam import JamChoice, JamModel
+from cases.scenes.jam_model import JamChoice, JamModel
 from cases.life import predict_life
-from cases.life_results import Limits, MarginError, jam_margins, margins
-from cases.models import load_cases, make_model
-from cases.selection import choose
+from cases.life.results import Limits, MarginError, jam_margins, margins
+from cases.scenes.models import load_cases, make_model
+from cases.scenes.selection import choose
 
 LX200 = str(Path(__file__).resolve().parents[1] / "cases" / "lx200.toml")
 COARSE_KEYS = ["jam.radial_elements=4", "jam.thickness_layers=1", "jam.patch_steps=2"]

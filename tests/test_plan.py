@@ -1,4 +1,4 @@
-"""The replacement and inspection plan (issue 23 item 3, ``cases.plan``).
+"""The replacement and inspection plan (issue 23 item 3, ``cases.life.plan``).
 
 References: the life at K's (1 - p) quantile computed by another route (``WearModel.time_to_thickness``,
 ``cases.uncertainty.runners.thickness_life``) is the p quantile of the life; the calendar at
@@ -17,13 +17,13 @@ from statistics import NormalDist
 import numpy as np
 import pytest
 
-from cases import adapters
+from cases.input import adapters
 from cases.cli import main
-from cases.errors import CaseError
-from cases.inspection import Inspection
+from cases.input.errors import CaseError
+from cases.input.inspection import Inspection
 from cases.life import predict_life
-from cases.loader import load_case
-from cases.plan import life_plan, plan_from_draws
+from cases.input.loader import load_case
+from cases.life.plan import life_plan, plan_from_draws
 from cases.uncertainty.runners import thickness_life
 from cases.uncertainty.update import Inspections, fit_rate, inspection_restart
 
@@ -147,7 +147,7 @@ def test_no_spread_no_quantile_but_an_inspection(tmp_path):
 def test_the_next_inspection_never_lies_past_the_horizon(tmp_path):
     """A flight that outlives life.max_hours (no trip, no replace-by hour): the next inspection is at the
     horizon the model was run to, not the 2,000 h interval past it."""
-    from cases.plan import next_inspection
+    from cases.life.plan import next_inspection
 
     case = make_case(tmp_path, "[life]\nmax_hours = 100.0\n", prior=False)
     pred = predict_life(case.deterministic())

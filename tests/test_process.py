@@ -1,4 +1,4 @@
-"""A command's process policy (``cases.process``): the allocator keeps freed large arrays (the
+"""A command's process policy (``cases.commands.process``): the allocator keeps freed large arrays (the
 operating system's own count of page faults says so) and numpy's OpenBLAS runs one thread unless
 the user set ``OPENBLAS_NUM_THREADS``."""
 

@@ -8,8 +8,8 @@ import re
 import numpy as np
 import pytest
 
-from cases.report import Figure, Para, Section, Table, inputs_table, render
-from cases.trend_plot import _until_limit
+from cases.report.html import Figure, Para, Section, Table, inputs_table, render
+from cases.report.trend_plot import _until_limit
 
 
 def test_figures_are_inline_and_round_trip():

@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters
+from cases.input import adapters
 from cases.cli import main
-from cases.loader import load_case
-from cases.report import Figure, Para, Section, write
+from cases.input.loader import load_case
+from cases.report.html import Figure, Para, Section, write
 
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"

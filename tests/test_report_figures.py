@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt
 import pytest
 
 from cases.life import predict_life
-from cases.life_report import plot_margins, plot_thickness
-from cases.loader import load_case
+from cases.report.life import plot_margins, plot_thickness
+from cases.input.loader import load_case
 
 LX200 = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
 

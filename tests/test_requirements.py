@@ -1,4 +1,4 @@
-"""The [requirements] table (cases.requirements): parsing, one-line errors, verdicts, ranking."""
+"""The [requirements] table (cases.input.requirements): parsing, one-line errors, verdicts, ranking."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from cases.errors import CaseError
-from cases.loader import load_case
-from cases.requirements import check, parse_requirements, ranked, verdict
+from cases.input.errors import CaseError
+from cases.input.loader import load_case
+from cases.input.requirements import check, parse_requirements, ranked, verdict
 
 ROOT = Path(__file__).resolve().parents[1]
 PRIOR = ("wear.coefficient", "wear.hardness_pa")

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters, load_case, scenes
+from cases.input import adapters
+from cases import load_case, scenes
 from cases.life import SECONDS_PER_HOUR, predict_life
 from cases.scenes import Criterion, Scene, SceneModel
 

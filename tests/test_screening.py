@@ -1,4 +1,4 @@
-"""cases.screening: the life loop solves the structure only where a structural margin could trip.
+"""cases.scenes.screening: the life loop solves the structure only where a structural margin could trip.
 
 The screened loop must give the life of the loop that solves at every step (``life.screening =
 false``) within the life tolerance, on the default case, the hardfaced and duty variants and a
@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import load_case, screening
+from cases import load_case
+from cases.scenes import screening
 from cases.life import SCENE, predict_life
 from fem import annular_plate, Material
 
@@ -73,7 +74,7 @@ def test_duty_variant_same_life_fewer_solves():
 
 
 #: the paper's kinematics leave the root unworn; the granular default (issue 14) thins it, so the
-#: region of the peak away from the weld grows toward the weld (cases.screening)
+#: region of the peak away from the weld grows toward the weld (cases.scenes.screening)
 KINEMATICS = ["paper", "granular"]
 
 

@@ -1,4 +1,4 @@
-"""cases.screening with the jam scene on: the jam criteria screened like the operating ones.
+"""cases.scenes.screening with the jam scene on: the jam criteria screened like the operating ones.
 
 The reference is the loop that solves both scenes at every step (``life.screening = false``):
 the screened loop must give its governing criterion, life and every trip within the life
@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import load_case, screening
+from cases import load_case
+from cases.scenes import screening
 from cases.life import predict_life
 
 from test_screening import _same_life
@@ -71,7 +72,7 @@ def test_the_jam_bounds_hold_on_every_solved_state_of_the_full_loop(full_loops, 
     """Each jam state's demands are within the bound of EVERY earlier state of the full loop
     (the screened loop reads it from any earlier solve)."""
     pred = full_loops[kinematics]
-    floor = 0.05 * 0.008  # cases.jam: 5 % of the new flight's thickness
+    floor = 0.05 * 0.008  # cases.scenes.jam_model: 5 % of the new flight's thickness
     states = [s for s in pred.history if s.jam.patch is not None]
     checked = 0
     for i, a in enumerate(states):
@@ -109,7 +110,7 @@ def test_jam_bound_factors_on_a_uniform_thinning():
     unchanged is bounded by rho^-2 under the patch and rho^-2.5 at the weld (root rho^-2, load path
     rho^-0.5); the patch at a receded edge adds the force ratio r_c,ref / r_c and the narrowing
     w_ref / w."""
-    from cases.jam import JamStructure
+    from cases.scenes.jam_model import JamStructure
     from fem.loads import PatchLoad
 
     r = np.linspace(0.02, 0.1, 41)

@@ -1,4 +1,4 @@
-"""The automatic model choice (cases.selection): it meets the accuracy target against a
+"""The automatic model choice (cases.scenes.selection): it meets the accuracy target against a
 converged reference on the default, hardfaced and duty-schedule cases; its two-level
 estimate is conservative; scenes with end turns get a richer model; a pinned model still
 reports its estimated error."""
@@ -13,9 +13,9 @@ import pytest
 
 from cases import load_case
 from cases.cli import main
-from cases.models import ModelChoice, load_cases, make_model
-from cases.selection import RICHARDSON_FACTOR, Rung, estimate, scene_states, select
-from cases.study import richardson
+from cases.scenes.models import ModelChoice, load_cases, make_model
+from cases.scenes.selection import RICHARDSON_FACTOR, Rung, estimate, scene_states, select
+from cases.report.study import richardson
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 TARGET = 0.01
@@ -108,7 +108,7 @@ def test_life_error_estimate_of_a_structurally_governed_life():
     """Tip-deflection-governed variant: the first-order life error from the model estimate
     (model error / (life |dm/dt|)) against the life of a mesh 4x finer."""
     from cases.life import predict_life
-    from cases.selection import life_error
+    from cases.scenes.selection import life_error
 
     # the tip limit was tuned on the flight read axially (issue 10 made the sheet normal) and on the
     # paper's kinematics (issue 14 changed the default)
@@ -132,8 +132,8 @@ def test_a_jam_governed_life_has_no_operating_model_error_and_says_why():
     model's estimate is neither 0 (as for a geometric criterion) nor applied: not estimated."""
     from types import SimpleNamespace
 
-    from cases.life_entry import estimate_skipped as _estimate_skipped
-    from cases.selection import life_error
+    from cases.entry.life import estimate_skipped as _estimate_skipped
+    from cases.scenes.selection import life_error
 
     for gov in ("jam_patch_stress", "jam_weld_stress"):
         pred = SimpleNamespace(governing_criterion=gov, life_hours=1276.9, model="sector HexS2 10x2")

@@ -14,7 +14,7 @@ import pytest
 from scipy import stats
 
 from cases.cli import main
-from cases.uncertainty.distributions import Uncertain
+from cases.input.distributions import Uncertain
 from cases.uncertainty.sampling import make_design
 from cases.uncertainty.statistics import (MAX_INDEX_INTERVAL, MIN_SOBOL_POINTS, N_RESAMPLES, points_for_interval,
                                           saltelli_2010, skip_reason, sobol, widest_interval)

@@ -13,10 +13,10 @@ import pytest
 
 import fem
 from cases import load_case
-from cases.errors import CaseError
+from cases.input.errors import CaseError
 from cases.life import predict_life
-from cases.models import ModelChoice, load_cases, make_model
-from cases.selection import plate_admissible, select
+from cases.scenes.models import ModelChoice, load_cases, make_model
+from cases.scenes.selection import plate_admissible, select
 from fem.elements import STUDY_TETP1
 from mesh import FlightGeometry, MeshError, ThicknessProfile, build_flight, mesh_quality, morph
 
@@ -75,7 +75,7 @@ def test_corner_peak_diverges_and_the_life_uses_the_converging_weld_stress():
 
 # ---------------------------------------------------------------- the wear step
 def test_a_large_wear_step_would_overshoot_the_layer_and_zero_thickness():
-    from cases import adapters
+    from cases.input import adapters
     from wear.evolution import BASE, HARDFACING, initial_state, wear_model
 
     case = load_case(CASES / "lx200_hardfaced.toml")
@@ -197,7 +197,7 @@ def test_plate_outside_validity_is_never_chosen():
 
 # ---------------------------------------------------------------- below the critical speed
 def test_below_critical_speed_the_life_loop_stops_cleanly():
-    from cases import adapters
+    from cases.input import adapters
     from wear.evolution import initial_state, wear_model
 
     case = load_case(LX200, ["operation.speed_rpm=100.0", "model.kinematics=paper"])  # critical: 125.6 rpm at r_a

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from scipy import stats
 
-from cases.uncertainty.distributions import Uncertain
+from cases.input.distributions import Uncertain
 
 ROOT = Path(__file__).resolve().parents[1]
 

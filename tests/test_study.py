@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from cases.cli import main
-from cases.study import COLUMNS, pareto_front, richardson
+from cases.report.study import COLUMNS, pareto_front, richardson
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 

@@ -56,7 +56,7 @@ def test_table6_speed_trend_and_the_critical_speed(table6):
     granular fluctuations, wear.fluctuation) there is no critical speed for the wear, so the
     120 rpm row wears too and lives longest; with the paper's model (model.kinematics = "paper")
     the bulk co-rotates below the critical speed and nothing slides (Eq. 5): no wear, no life."""
-    from cases import adapters
+    from cases.input import adapters
     from cases.life import run_design
     from wear.kinematics import critical_speed_rpm
 

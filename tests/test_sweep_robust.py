@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 
 from cases.cli import main
-from cases.errors import CaseError
+from cases.input.errors import CaseError
 from cases.sweep import Backend, load_sweep, read_results, run_sweep
 
 HERE = Path(__file__).resolve().parent

@@ -144,7 +144,7 @@ def test_existing_store_needs_resume_and_resume_runs_nothing_twice(tmp_path, cap
 
 
 def test_one_sweep_per_store_at_a_time(tmp_path):
-    from cases.errors import CaseError
+    from cases.input.errors import CaseError
     from cases.sweep import store
 
     sw = load_sweep(sweep_file(tmp_path))

@@ -11,11 +11,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from cases import load_case
-from cases.errors import CaseError
+from cases.input.errors import CaseError
 from cases.sweep import load_sweep, throughput_kg_per_s
 from cases.sweep.throughput import upper_bound_kg_per_s
 from cases.sweep.ids import design_id
-from cases.pareto import pareto_front
+from cases.report.pareto import pareto_front
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 
@@ -149,7 +149,7 @@ def _reference_throughput(case) -> float:
     """Particle model written out (Eq. 5 with tan inside the root; Eq. 6 corrected), scipy quad."""
     from scipy.integrate import quad
 
-    from cases import adapters
+    from cases.input import adapters
     from wear.fill import fill_height
 
     g = 9.80665
@@ -214,7 +214,7 @@ def test_grid_expansion_is_exactly_the_product(tmp_path, speeds, fills, pitches)
 def test_life_map_table_is_the_worst_case_over_the_other_keys():
     import pandas as pd
 
-    from cases.sweep.plots import is_grid, map_table
+    from cases.report.sweep_plots import is_grid, map_table
 
     df = pd.DataFrame({"a": [1, 1, 1, 1, 2, 2, 2], "b": [10, 10, 20, 20, 10, 10, 20],
                        "c": [0, 1, 0, 1, 0, 1, 0], "life_hours": [5.0, 3.0, 7.0, 9.0, 4.0, 6.0, 2.0]})
@@ -227,7 +227,7 @@ def test_life_map_table_is_the_worst_case_over_the_other_keys():
 
 
 def test_log_scale_only_for_lives_spanning_more_than_20x():
-    from cases.sweep.plots import wide
+    from cases.report.sweep_plots import wide
 
     assert wide([100.0, 2001.0]) and not wide([100.0, 2000.0])
     assert not wide([float("nan"), 5.0]) and not wide([0.0, 1.0, 15.0])

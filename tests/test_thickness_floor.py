@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters, loader
+from cases.input import adapters, loader
 from cases.cli import main
-from cases.errors import CaseError
-from cases.jam import JamModel
-from cases.models import ModelChoice, load_cases, make_model
+from cases.input.errors import CaseError
+from cases.scenes.jam_model import JamModel
+from cases.scenes.models import ModelChoice, load_cases, make_model
 
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"

@@ -17,11 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases.errors import CaseError
+from cases.input.errors import CaseError
 from cases.life import predict_life
-from cases.loader import load_case
+from cases.input.loader import load_case
 from cases.uncertainty.analysis import life_distribution, uncertain_keys
-from cases.uncertainty.distributions import Uncertain
+from cases.input.distributions import Uncertain
 from cases.uncertainty.run import run_samples
 from cases.uncertainty.runners import thickness_life
 from cases.uncertainty.sampling import make_design, marginal_error

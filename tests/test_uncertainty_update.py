@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import wear.evolution as we
-from cases import adapters
-from cases.errors import CaseError
-from cases.inspection import Inspection, read_inspections
-from cases.loader import load_case
+from cases.input import adapters
+from cases.input.errors import CaseError
+from cases.input.inspection import Inspection, read_inspections
+from cases.input.loader import load_case
 from cases.uncertainty.analysis import uncertain_keys
 from cases.uncertainty.update import Inspections, posterior, remaining_life, thickness_at
 

@@ -28,9 +28,9 @@ PARTICLE = ["model.kinematics=paper"]
 
 @pytest.mark.parametrize("speed", [0, 50, 125])
 def test_study_of_a_flight_that_does_not_wear_is_one_line_at_once(tmp_path, capsys, monkeypatch, speed):
-    import cases.study
+    import cases.report.study
 
-    monkeypatch.setattr(cases.study, "predict_life", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran")))
+    monkeypatch.setattr(cases.report.study, "predict_life", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran")))
     sets = [x for kv in PARTICLE + [f"operation.speed_rpm={speed}"] for x in ("--set", kv)]
     rc, out, err = _run(capsys, ["study", LX200, "--quick", "--out", str(tmp_path / "s"), *sets])
     assert rc == 2 and out == "" and err.count("\n") == 1  # today: ZeroDivisionError after 14 s
@@ -136,9 +136,9 @@ def test_a_wide_sector_needs_no_internal_key():
     from mesh.build import MAX_ELEMENT_DEG, make_spec
     from mesh.grid import AUTO_ELEMENT_DEG
 
-    from cases.adapters import geometry_from_case
-    from cases.loader import load_case
-    from cases.models import ModelChoice
+    from cases.input.adapters import geometry_from_case
+    from cases.input.loader import load_case
+    from cases.scenes.models import ModelChoice
 
     assert ModelChoice.from_case(load_case(LX200)).circumferential_elements == 1  # the default 2 deg: as before
     for deg in (90.0, 91.0, 200.0, 360.0):
@@ -152,9 +152,9 @@ def test_a_wide_sector_needs_no_internal_key():
 
 
 def test_study_marks_refused_and_invalid_models():
-    from cases.loader import load_case
-    from cases.selection import Rung
-    from cases.study import _excluded
+    from cases.input.loader import load_case
+    from cases.scenes.selection import Rung
+    from cases.report.study import _excluded
 
     case = load_case(LX200)
     assert "refused" in _excluded(case, Rung("sector", "TetP1", 5, 1))

@@ -92,14 +92,14 @@ def _capture_figures(monkeypatch):
 
 def _prediction(overrides=()):
     from cases.life import predict_life
-    from cases.loader import load_case
+    from cases.input.loader import load_case
 
     return predict_life(load_case(LX200, list(overrides)))
 
 
 @pytest.mark.slow
 def test_margins_plot_shows_every_margin_um_labelled_trips_and_a_title(monkeypatch, tmp_path):
-    from cases.life_report import plot_margins
+    from cases.report.life import plot_margins
 
     pred = _prediction()
     figs = _capture_figures(monkeypatch)
@@ -120,7 +120,7 @@ def test_margins_plot_shows_every_margin_um_labelled_trips_and_a_title(monkeypat
 
 
 def test_colour_bar_range_is_round():
-    from cases.life_report import _round_range
+    from cases.report.life import _round_range
 
     for lo, hi in ((0.0123, 1.4067), (0.3, 7.9), (120.0, 134.0)):
         a, b, n = _round_range(lo, hi)
@@ -134,7 +134,7 @@ def test_colour_bar_range_is_round():
 def test_life_map_one_format_and_readable_labels(monkeypatch, tmp_path):
     import pandas as pd
 
-    from cases.sweep.plots import life_map
+    from cases.report.sweep_plots import life_map
 
     df = pd.DataFrame({"a": [1, 1, 2, 2], "b": [10, 20, 10, 20], "life_hours": [87.4, 1234.5, 98765.4, 5000.0]})
     figs = _capture_figures(monkeypatch)

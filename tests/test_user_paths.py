@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from cases.cli import main
-from cases.outputs import staged_output
+from cases.report.outputs import staged_output
 
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = str(ROOT / "cases" / "lx200.toml")
@@ -72,7 +72,7 @@ def test_binary_base_case_of_a_variant(tmp_path, capsys):
 def no_work(monkeypatch):
     """Any life prediction, study, solve, mesh or sweep run fails the test: the path check must come first."""
     import cases.life
-    import cases.study
+    import cases.report.study
     import cases.sweep
     import fem
     import mesh
@@ -80,7 +80,7 @@ def no_work(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("work started before the output path was checked")
 
-    for mod, name in ((cases.life, "predict_life"), (cases.study, "run_study"), (cases.sweep, "run_sweep"),
+    for mod, name in ((cases.life, "predict_life"), (cases.report.study, "run_study"), (cases.sweep, "run_sweep"),
                       (fem, "solve"), (mesh, "build_flight")):
         monkeypatch.setattr(mod, name, boom)
 
@@ -168,7 +168,7 @@ def test_stale_staging_of_a_dead_process_is_removed_and_reported(tmp_path, capsy
 
 
 def test_probe_leaves_nothing_behind(tmp_path):
-    from cases.paths import check_output_dir, check_output_file
+    from cases.input.paths import check_output_dir, check_output_file
 
     check_output_dir(tmp_path / "new" / "deeper", "--out")
     check_output_file(tmp_path / "m.vtu", "--out")

@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cases import adapters, load_case
+from cases.input import adapters
+from cases import load_case
 from cases.commands.calibrate import calibrate, read_data
 from cases.sweep.throughput import throughput_kg_per_s
 from wear import (G, Archard, Bulk, FlightGeometry, Kinematics, OperatingPoint, average_rates, bulk_motion,

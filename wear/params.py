@@ -283,7 +283,7 @@ class Kinematics:
 
 @dataclass(frozen=True)
 class WearCase:
-    """Everything the wear model needs, bundled (what ``cases.adapters`` builds)."""
+    """Everything the wear model needs, bundled (what ``cases.input.adapters`` builds)."""
 
     flight: FlightGeometry
     bulk: Bulk

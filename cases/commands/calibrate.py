@@ -19,10 +19,10 @@ from pathlib import Path
 
 import wear
 
-from .. import adapters
-from ..errors import CaseError
-from ..loader import Case
-from ..paths import read_text
+from ..input import adapters
+from ..input.errors import CaseError
+from ..input.loader import Case
+from ..input.paths import read_text
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "fit the wear coefficient K to observed average wear rates (CSV) and print observed vs predicted"

@@ -6,8 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from ..loader import Case, load_case
-from ..outputs import json_text
+from ..input.loader import Case, load_case
+from ..report.outputs import json_text
 
 
 def add_case_arguments(parser: argparse.ArgumentParser) -> None:

@@ -16,7 +16,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..paths import check_output_dir
+from ..input.paths import check_output_dir
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "predict the remaining life of the flight and the governing failure criterion"
@@ -41,8 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Parse, call ``cases.run_life``, print and write."""
     from .. import scenes
-    from ..comfort import warn
-    from ..life_entry import run_life
+    from ..entry.life import run_life
+    from ..scenes.comfort import warn
 
     if args.samples is not None:  # the life as a distribution (issue 12)
         from . import life_samples
@@ -52,8 +52,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_output:  # checked before any work; '' is refused, not replaced by the default
         out_dir = check_output_dir(Path("out") / Path(args.case).stem if args.out is None else args.out, "--out")
     case = case_from_args(args)
-    if any(s.blas_one_thread for s in scenes.active(case)):  # PARDISO next to numpy's BLAS (cases.process)
-        from ..process import one_blas_thread
+    if any(s.blas_one_thread for s in scenes.active(case)):  # PARDISO next to numpy's BLAS (cases.commands.process)
+        from .process import one_blas_thread
 
         one_blas_thread()
     result = run_life(args.case, args.overrides, inspection=args.inspection, model=args.model,
@@ -71,8 +71,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _write(result, body: dict, out_dir) -> None:
-    """Every output file (``cases.life_report.write_outputs``); the summary gains their seconds and folder."""
-    from ..life_report import write_outputs
+    """Every output file (``cases.report.life.write_outputs``); the summary gains their seconds and folder."""
+    from ..report.life import write_outputs
 
     pred, restart = result.prediction, result.restart
     own = pred.summary()

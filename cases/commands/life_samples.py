@@ -40,11 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, case) -> int:
-    """Parse, call ``cases.life_samples_entry.run_life_samples``, draw, write and print."""
-    from ..comfort import warn
-    from ..errors import CaseError
-    from ..life_samples_entry import check_options, run_life_samples
-    from ..paths import check_output_dir
+    """Parse, call ``cases.entry.samples.run_life_samples``, draw, write and print."""
+    from ..entry.samples import check_options, run_life_samples
+    from ..input.errors import CaseError
+    from ..input.paths import check_output_dir
+    from ..scenes.comfort import warn
     from ..sweep import Backend
 
     check_options(args.samples, args.by, args.seed, args.sobol_samples)
@@ -81,9 +81,9 @@ def run(args: argparse.Namespace, case) -> int:
 
 
 def _write_distribution(result, args, work: Path) -> None:
-    from ..outputs import json_text
-    from ..report import samples_report  # issue 23: one self-contained HTML page
-    from ..uncertainty import plots
+    from ..report import samples_plots as plots
+    from ..report.html import samples_report  # issue 23: one self-contained HTML page
+    from ..report.outputs import json_text
 
     dist, body, name = result.dist, result.body, Path(args.case).stem
     plots.life_cdf(dist.lives(), work / "life_cdf.png", nominal_h=dist.nominal.get("life_hours"),
@@ -98,9 +98,9 @@ def _write_distribution(result, args, work: Path) -> None:
 def _write_update(result, args, work: Path) -> None:
     import numpy as np
 
-    from ..outputs import json_text
-    from ..report import samples_report  # issue 23: one self-contained HTML page
-    from ..uncertainty import plots
+    from ..report import samples_plots as plots
+    from ..report.html import samples_report  # issue 23: one self-contained HTML page
+    from ..report.outputs import json_text
 
     body, data, rows, nominal = result.body, result.data, result.rows, result.nominal
     rem_h = np.array([np.inf if r.get("remaining_hours") is None else r["remaining_hours"] for r in rows])
@@ -116,11 +116,11 @@ def _write_update(result, args, work: Path) -> None:
 def _trend(case, data, fit, plan: dict, work) -> None:
     """``trend.png`` of an update from inspections (issue 23 items 4-5): the readings on the model at the
     rate fitted to every campaign, its band from the fit's spread, up to the limit, with the plan's hours
-    (one restarted life for the limit and the radius that decides it; ``cases.trend_plot``)."""
+    (one restarted life for the limit and the radius that decides it; ``cases.report.trend_plot``)."""
     import math
 
     from ..life import predict_life
-    from ..trend_plot import plot_trend
+    from ..report.trend_plot import plot_trend
     from ..uncertainty.update import restart_inspection
 
     fitted, insp = restart_inspection(case.deterministic(), fit, data.last)

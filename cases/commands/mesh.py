@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..adapters import geometry_from_case, mesh_options_from_case
-from ..paths import check_output_file
+from ..input.adapters import geometry_from_case, mesh_options_from_case
+from ..input.paths import check_output_file
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "build the helicoid flight mesh of a case (new flight) and write it with meshio"

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..paths import check_output_file
+from ..input.paths import check_output_file
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "deflection and stresses of the flight under the bulk's load (scikit-fem)"
@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from .. import scenes
-    from ..models import ModelChoice
+    from ..scenes.models import ModelChoice
 
     for opt, value in (("--out", args.out), ("--inp", args.inp)):
         if value is not None:  # both checked before any work: no file is left without the other

@@ -2,7 +2,7 @@
 
 Every model (closed-form plate, helical-periodic sector coarse to fine, periodic full
 turn, open turns) and element (TetP1, TetP2, HexS2, Hex2) is evaluated on the case's worn
-flight at failure and compared with a Richardson-extrapolated reference (``cases.study``).
+flight at failure and compared with a Richardson-extrapolated reference (``cases.report.study``).
 Writes ``study.csv`` (every point: model, element, mesh, DOFs, wall seconds, errors of the
 weld stress, tip deflection and predicted life), ``study.json`` (reference, observed
 orders, Pareto front, the automatic choice) and ``study.png`` (error against wall time,
@@ -15,8 +15,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..outputs import json_text
-from ..paths import check_output_dir
+from ..input.paths import check_output_dir
+from ..report.outputs import json_text
 from .common import add_case_arguments, case_from_args
 
 HELP = "speed against accuracy of the structural model ladder (study.csv, study.png)"
@@ -33,9 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import CaseError
-    from ..outputs import staged_output
-    from ..study import plot, run_study, summary, write_csv
+    from ..input.errors import CaseError
+    from ..report.outputs import staged_output
+    from ..report.study import plot, run_study, summary, write_csv
 
     case = case_from_args(args)
     if args.target is not None and not 0.0 < args.target <= 0.5:

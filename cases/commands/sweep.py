@@ -55,8 +55,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import CaseError
-    from ..paths import check_output_dir
+    from ..input.errors import CaseError
+    from ..input.paths import check_output_dir
     from ..sweep import Backend, load_sweep, run_sweep
     from ..sweep.execute import DEFAULT_RUNNER
 
@@ -78,25 +78,25 @@ def run(args: argparse.Namespace) -> int:
     with _term_as_interrupt():
         result = run_sweep(sweep, args.out, backend=backend, runner=args.runner or DEFAULT_RUNNER,
                            resume=args.resume, retry_errors=args.retry_errors, progress=not args.quiet)
-    from ..sweep.design_check import write_results_csv
+    from ..report.design_check import write_results_csv
     from ..sweep.store import read_results
 
     df = read_results(result.store_path)
     write_results_csv(df, args.out)
     written = []
     if not args.no_plots:
-        from ..sweep.plots import write_plots
+        from ..report.sweep_plots import write_plots
 
         written = write_plots(df, sweep.swept_keys, args.out, map_keys)
     reqs = sweep.requirements
     if reqs is not None:  # a design check: the ranked passing designs, the failures, the chart
-        from ..sweep.design_check import report_lines, write_design_check
+        from ..report.design_check import report_lines, write_design_check
 
         dc, files = write_design_check(df, reqs, sweep.swept_keys, args.out, plots=not args.no_plots)
         written += [f for f in files if f.suffix == ".png"]
         if not args.quiet:
             print("\n".join(report_lines(dc, reqs, sweep.swept_keys)))
-    from ..report import sweep_report  # issue 23: one self-contained HTML page of the sweep
+    from ..report.html import sweep_report  # issue 23: one self-contained HTML page of the sweep
 
     sweep_report(args.out, sweep, df, written, report_lines(dc, reqs, sweep.swept_keys) if reqs is not None else None)
     if not args.quiet:
@@ -127,7 +127,7 @@ def _dry_run(args, sweep, backend) -> int:
 
 def _map_keys(args, sweep) -> tuple[str, ...] | None:
     """``--map KEY1,KEY2``: two swept keys, or a one-line refusal."""
-    from ..errors import CaseError
+    from ..input.errors import CaseError
 
     if not args.map:
         return None

@@ -17,8 +17,8 @@ import numpy as np
 
 import wear
 
-from .. import adapters
-from ..errors import CaseError
+from ..input import adapters
+from ..input.errors import CaseError
 from .common import add_case_arguments, case_from_args, print_json
 
 HELP = "wear model at the case's operating point: fill case, critical speed, radial profiles, average rates"
@@ -111,8 +111,8 @@ def _wear_through(case) -> dict:
 
 
 def drive_summary(case) -> dict:
-    """Operating torque and power over the screw length, and the torque limit (``cases.drive``)."""
-    from ..drive import drive
+    """Operating torque and power over the screw length, and the torque limit (``cases.scenes.drive``)."""
+    from ..scenes.drive import drive
 
     return drive(case).summary()
 

@@ -28,7 +28,7 @@ class Criterion:
     """One failure criterion of a scene."""
 
     name: str
-    describe: Callable[[Any], str]  # its limit, as the outputs state it, from a ``cases.life_results.Limits``
+    describe: Callable[[Any], str]  # its limit, as the outputs state it, from a ``cases.life.results.Limits``
     structural: bool = True  # its demand comes from a solve (else from the wear state alone: geometric)
     ends_run: str | None = None  # its trip ends the run (the model's premise ends): why
     wear_events: bool = False  # while it is open, wear steps end on wear events (a layer or the plate worn through)
@@ -105,7 +105,7 @@ class Scene(ABC):
     #: What the scene is, in a few words (``flightlife stress --help``).
     help: str = ""
     #: Its solves run PARDISO's threads next to numpy's BLAS: a command process keeps numpy's BLAS on one
-    #: thread while the scene runs (``cases.process.one_blas_thread``; measured).
+    #: thread while the scene runs (``cases.commands.process.one_blas_thread``; measured).
     blas_one_thread: bool = False
 
     @abstractmethod
@@ -135,7 +135,7 @@ class Scene(ABC):
 
     def plot_demands(self, ax, pred, hours) -> list[float]:
         """Draw the scene's stresses over ``hours`` (MPa) on ``ax`` with a title; return its tip deflection
-        (um) for the right axis (``cases.life_report.plot_margins``)."""
+        (um) for the right axis (``cases.report.life.plot_margins``)."""
         raise NotImplementedError(f"the {self.name} scene draws no margins plot")
 
     def criterion(self, name: str) -> Criterion:

@@ -1,10 +1,10 @@
 """The jam scene: a lump wedged between the worn edge and the casing at the drive's torque limit.
 
-The physics and the model are ``cases.jam`` (one open turn refined near the lump, never a sector:
+The physics and the model are ``cases.scenes.jam_model`` (one open turn refined near the lump, never a sector:
 :data:`JAM_REASON`); this module is the scene around it: its criteria (the linearised stress under
 the lump and at the weld, against the allowable), its model choice (the case's ``jam.*`` mesh, or with
 ``accuracy.target`` the cheapest rung of :func:`jam_ladder` meeting it, :func:`select_jam`), its
-screening bound (``cases.screening.jam_bounds``; where the lump passes the gap the scene's demands
+screening bound (``cases.scenes.screening.jam_bounds``; where the lump passes the gap the scene's demands
 are exactly 0, no solve) and its set-up in the summary. On with ``jam.enabled``.
 """
 
@@ -14,8 +14,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .. import screening
-from ..errors import CaseError
+from ..input.errors import CaseError
+from . import screening
 from .base import Criterion, Scene, SceneModel, WearView
 
 CRITERIA = (
@@ -36,8 +36,8 @@ def jam_margins(limits, patch_stress_pa: float, weld_stress_pa: float) -> dict:
 
 
 def jam_ladder():
-    """The jam models, cheapest first (``cases.jam.JamChoice``): one open turn, every size halved per rung."""
-    from ..jam import JamChoice
+    """The jam models, cheapest first (``cases.scenes.jam_model.JamChoice``): one open turn, every size halved per rung."""
+    from .jam_model import JamChoice
 
     base = JamChoice(4, 1, 2)
     return (base, base.finer(), base.finer().finer())
@@ -47,8 +47,8 @@ def select_jam(case, target: float | None = None, ladder=None) -> tuple[object, 
     """(JamChoice, {"errors", "method", "reason"}): the first rung of ``ladder`` (default
     :func:`jam_ladder`) whose two-level estimate (the rung against its own ``finer()``, on the
     new and the worn flight, x RICHARDSON_FACTOR) of the patch and weld stress meets ``target``."""
-    from ..jam import JamModel, JamSetup
-    from ..selection import RICHARDSON_FACTOR, scene_states
+    from .jam_model import JamModel, JamSetup
+    from .selection import RICHARDSON_FACTOR, scene_states
 
     target = case["accuracy.target"] if target is None else target
     if target is None:
@@ -76,7 +76,7 @@ def select_jam(case, target: float | None = None, ladder=None) -> tuple[object, 
 
 
 class JamSceneModel(SceneModel):
-    """``cases.jam.JamModel`` as a scene: solved only where the lump wedges."""
+    """``cases.scenes.jam_model.JamModel`` as a scene: solved only where the lump wedges."""
 
     seconds_keys = ("jam",)
 
@@ -125,25 +125,25 @@ class JamSceneModel(SceneModel):
 class JamScene(Scene):
     name = "jam"
     criteria = CRITERIA
-    help = "a lump at the drive's torque limit on the outer edge (cases.jam; one open turn, never a sector)"
+    help = "a lump at the drive's torque limit on the outer edge (cases.scenes.jam_model; one open turn, never a sector)"
     blas_one_thread = True
 
     def enabled(self, case) -> bool:
         return bool(case["jam.enabled"])
 
     def choose(self, case, pinned=None):
-        """A ``cases.jam.JamChoice``, never a sector (:data:`JAM_REASON`): the case's ``jam.*`` mesh, or
+        """A ``cases.scenes.jam_model.JamChoice``, never a sector (:data:`JAM_REASON`): the case's ``jam.*`` mesh, or
         with ``accuracy.target`` :func:`select_jam`'s. A pinned model is refused (it is the operating scene's)."""
         if pinned is not None:
             raise CaseError(f"--model = {pinned.label!r}: allowed only for the operating scene ({JAM_REASON})")
-        from ..jam import JamChoice
+        from .jam_model import JamChoice
 
         if case["accuracy.target"] is not None:
             return select_jam(case)[0]
         return JamChoice.from_case(case)
 
     def build(self, case, choice) -> JamSceneModel:
-        from ..jam import JamModel
+        from .jam_model import JamModel
 
         return JamSceneModel(case, JamModel(case, choice=choice))
 

@@ -2,9 +2,9 @@
 
 Its criteria are the flight's under the conveyed bulk (``cases.life`` describes each): the weld
 stress, the peak stress away from the weld, the tip deflection (structural, from the model
-``cases.models`` builds: the closed-form plate, a helical-periodic sector, a turn or open turns,
-``cases.selection.choose``), and the two geometric ones, thickness and edge recession, read off the
-wear state alone. Between solves its demands are bounded by ``cases.screening.bounds``.
+``cases.scenes.models`` builds: the closed-form plate, a helical-periodic sector, a turn or open turns,
+``cases.scenes.selection.choose``), and the two geometric ones, thickness and edge recession, read off the
+wear state alone. Between solves its demands are bounded by ``cases.scenes.screening.bounds``.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from .. import screening
+from . import screening
 from .base import Criterion, Scene, SceneModel, WearView
 
 
@@ -56,12 +56,12 @@ def margins(limits, thickness_used: float, effective_outer_radius_m: float, oute
 
 
 def reference(structure, thickness_m) -> dict:
-    """What ``cases.screening.bounds`` reads of a solved state: the structure's values and ``thickness_m``."""
+    """What ``cases.scenes.screening.bounds`` reads of a solved state: the structure's values and ``thickness_m``."""
     return {**vars(structure), "thickness_m": thickness_m}
 
 
 class OperatingModel(SceneModel):
-    """The case's structural model (``cases.models.StructuralModel``) under its load cases."""
+    """The case's structural model (``cases.scenes.models.StructuralModel``) under its load cases."""
 
     def __init__(self, model):
         self.model = model
@@ -104,13 +104,13 @@ class OperatingScene(Scene):
         return True
 
     def choose(self, case, pinned=None):
-        """``cases.selection.choose``: the pinned model, the cheapest meeting ``accuracy.target`` or the case's."""
-        from ..selection import choose
+        """``cases.scenes.selection.choose``: the pinned model, the cheapest meeting ``accuracy.target`` or the case's."""
+        from .selection import choose
 
         return choose(case, pinned)[0]
 
     def build(self, case, choice) -> OperatingModel:
-        from ..models import load_cases, make_model
+        from .models import load_cases, make_model
 
         return OperatingModel(make_model(case, load_cases(case), choice))
 

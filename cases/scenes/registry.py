@@ -37,14 +37,14 @@ def names() -> tuple[str, ...]:
 def get(name: str) -> Scene:
     """The scene ``name``; a one-line user error naming the registered ones for any other."""
     if name not in _REGISTRY:
-        from ..errors import CaseError
+        from ..input.errors import CaseError
 
         raise CaseError(f"--scene = {name!r}: allowed one of {', '.join(_REGISTRY)}")
     return _REGISTRY[name]
 
 
 def choose_scene(case, scene: str, pinned=None):
-    """The model of one scene (its ``choose``): ``operating`` by ``cases.selection.choose``, ``jam`` by
+    """The model of one scene (its ``choose``): ``operating`` by ``cases.scenes.selection.choose``, ``jam`` by
     ``cases.scenes.jam`` (never a sector; a pinned model is refused there)."""
     return get(scene).choose(case, pinned)
 

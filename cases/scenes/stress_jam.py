@@ -1,4 +1,4 @@
-"""``flightlife stress --scene jam``: the new flight under the lump at the torque limit (``cases.jam``)."""
+"""``flightlife stress --scene jam``: the new flight under the lump at the torque limit (``cases.scenes.jam_model``)."""
 
 from __future__ import annotations
 
@@ -10,14 +10,14 @@ import numpy as np
 
 
 def stress(case, choice, margins, out: str | None = None, inp: str | None = None) -> tuple[dict, list[str]]:
-    """The summary of the jam scene with the model ``choice`` (a ``cases.jam.JamChoice``) on the new flight,
+    """The summary of the jam scene with the model ``choice`` (a ``cases.scenes.jam_model.JamChoice``) on the new flight,
     and its lines for the terminal; ``margins``: the scene's margins from its two stresses."""
     import fem
 
-    from ..adapters import nominal_thickness
-    from ..comfort import stress_warnings
-    from ..jam import JamModel
-    from ..limits import Limits, checked
+    from ..input.adapters import nominal_thickness
+    from .comfort import stress_warnings
+    from .jam_model import JamModel
+    from .limits import Limits, checked
     t0 = time.perf_counter()
     model = JamModel(case, choice=choice)
     t_mesh = time.perf_counter() - t0

@@ -1,12 +1,12 @@
 """``flightlife stress --scene operating``: the operating scene on the new flight (scikit-fem).
 
-The model, its load cases and its evaluation are the life loop's own (``cases.models``:
-``load_cases``, ``make_model``; the choice by ``cases.selection.choose``), on the new flight: the
+The model, its load cases and its evaluation are the life loop's own (``cases.scenes.models``:
+``load_cases``, ``make_model``; the choice by ``cases.scenes.selection.choose``), on the new flight: the
 wear model's traction on the carrying face at every operating point of the duty schedule
 (Eqs. 9-10), the flight's centrifugal load and weight, times the design factor
 (``loads.load_factor`` or ``loads.drive_torque_nm``, docs/fem.md); ``loads.uniform_pressure_pa``
 replaces the traction for verification. With several load cases the result is their envelope
-(``cases.models.envelope``) and the fields, the ``--out`` and ``--inp`` files are those of the
+(``cases.scenes.models.envelope``) and the fields, the ``--out`` and ``--inp`` files are those of the
 governing one (largest weld stress).
 """
 
@@ -21,10 +21,10 @@ def stress(case, pinned, out: str | None = None, inp: str | None = None) -> tupl
     """The summary of the new flight under the operating load, and its lines for the terminal."""
     import fem
 
-    from .. import adapters
-    from ..comfort import report
-    from ..models import load_cases, make_model
-    from ..selection import choose_estimated
+    from ..input import adapters
+    from .comfort import report
+    from .models import load_cases, make_model
+    from .selection import choose_estimated
 
     if pinned is not None:
         fem.element_spec(pinned.element)  # refuse TetP1 before any work
@@ -84,8 +84,8 @@ def _lines(summary: dict) -> list[str]:
 
 def _check_finite(case, structure) -> None:
     """The structural margins of the new flight are numbers, or one line naming the criterion
-    (``cases.life_results.checked``; exit 1): never a printed ``nan``."""
-    from ..limits import Limits, checked
+    (``cases.life.results.checked``; exit 1): never a printed ``nan``."""
+    from .limits import Limits, checked
 
     limits = Limits.from_case(case)
     checked({"weld_stress": 1.0 - structure.weld_stress_pa / limits.allowable_stress_pa,
@@ -93,8 +93,8 @@ def _check_finite(case, structure) -> None:
 
 
 def _plate_summary(case, structure, lc, kirchhoff_tip_m: float, common: dict, seconds: float) -> dict:
-    """The closed-form plate's JSON (``cases.models.PlateModel``), with its validity warnings."""
-    from ..selection import plate_admissible
+    """The closed-form plate's JSON (``cases.scenes.models.PlateModel``), with its validity warnings."""
+    from .selection import plate_admissible
 
     warnings = plate_admissible(case)
     for w in warnings:

@@ -1,4 +1,6 @@
-"""Batch life predictions: sweep files, design generation, runners, the results store, plots.
+"""Batch life predictions: sweep files, design generation, runners, the results store, the quantities a
+design check compares (``design_metrics``); the figures and the design check's files are in
+``cases.report`` (``sweep_plots``, ``design_check``).
 
 A sweep file names a base case and varies dotted case keys (a grid, an explicit
 list of designs, a Latin hypercube). Every design is a validated case with a

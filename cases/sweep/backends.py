@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from multiprocessing import get_context
 from typing import Any
 
-from ..errors import CaseError
+from ..input.errors import CaseError
 from .execute import BLAS_ENV, one_line, pin_blas_threads, run_task
 
 KINDS = ("dask", "processes", "serial")

@@ -25,11 +25,11 @@ said 3 s for 24-40 s real), per design, from its case (:func:`design_seconds`):
   ``cases/sweep_design_check.toml`` on 2 workers took 123.4 s with ``jam.enabled = true`` against
   80.4 s without (0.90 s a design), ``cases/sweep_edem_table6.toml`` (10 designs) 6.3 s against
   1.8 s (0.85 s of CPU a design); README's "0.8-0.9 s against 0.1 s" for one life agrees. A finer
-  jam mesh scales it by the solve-time law of ``cases.budget`` (DOFs^1.07).
+  jam mesh scales it by the solve-time law of ``cases.scenes.budget`` (DOFs^1.07).
 - a finer operating mesh than the default sector adds :data:`LIFE_SOLVES` x the extra time of one
-  solve (``cases.budget``'s fit: the default life solves the operating scene 5 times).
+  solve (``cases.scenes.budget``'s fit: the default life solves the operating scene 5 times).
 
-A design check (``[requirements]``, ``cases.requirements``) costs more than its life
+A design check (``[requirements]``, ``cases.input.requirements``) costs more than its life
 (:func:`requirement_seconds`; the 96-design ``cases/sweep_design_check.toml`` took 105-117 s
 against the 6 s its lives alone were estimated at):
 
@@ -37,7 +37,7 @@ against the 6 s its lives alone were estimated at):
   flight, 0.16-0.27 s against 0.14-0.18 s for the default life in the same process (measured
   2026-12-23 on the shared 2-core VM, three rounds), scaled by the jam mesh like the scene;
 - ``life_hours_min`` at a quantile over prior keys that are not pure rate keys
-  (``cases.life_quantile.sampled_keys``: a hardfaced design's H_v, the fill ...) runs
+  (``cases.uncertainty.quantile.sampled_keys``: a hardfaced design's H_v, the fill ...) runs
   ``life_samples`` more lives of the design.
 
 Estimates, not limits: a custom ``--runner``, an ``accuracy.target`` (its model selection runs a
@@ -106,10 +106,10 @@ def _size(nbytes: float) -> str:
 @lru_cache(maxsize=256)
 def _jam_factor(radial: int, layers: int, steps: int, lump_m: float, clearance_m: float, ri_m: float,
                 ra_m: float) -> float:
-    """The jam scene's cost against the default mesh's (the solve-time law of ``cases.budget``); the
+    """The jam scene's cost against the default mesh's (the solve-time law of ``cases.scenes.budget``); the
     patch's width depends on the geometry only (no drive torque needed: a design costs microseconds)."""
-    from .. import budget
-    from ..jam import JamSetup, focus_nodes
+    from ..scenes import budget
+    from ..scenes.jam_model import JamSetup, focus_nodes
 
     setup = JamSetup(torque_limit_nm=1.0, lump_size_m=lump_m, clearance_m=clearance_m, friction=0.0,
                      inner_radius_m=ri_m, outer_radius_m=ra_m)
@@ -121,7 +121,7 @@ def _jam_factor(radial: int, layers: int, steps: int, lump_m: float, clearance_m
 
 def design_seconds(case) -> float:
     """Worker seconds of one default-runner design (a life) of ``case``, every scene it enables."""
-    from ..models import ModelChoice, model_estimate
+    from ..scenes.models import ModelChoice, model_estimate
 
     seconds = SECONDS_PER_DESIGN
     choice = ModelChoice.from_case(case)
@@ -142,8 +142,8 @@ def requirement_seconds(case, life_seconds: float, jam_factor: float = 1.0) -> f
     jam margin's solve, and the lives of a life quantile over keys that do not only scale time."""
     if not case.requirements:
         return 0.0
-    from ..life_quantile import sampled_keys
-    from ..requirements import parse_requirements
+    from ..input.requirements import parse_requirements
+    from ..uncertainty.quantile import sampled_keys
 
     reqs = parse_requirements(dict(case.requirements), tuple(case.uncertainty))
     if reqs is None:

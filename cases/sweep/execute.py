@@ -21,7 +21,7 @@ from collections.abc import Callable, Mapping
 from datetime import UTC, datetime
 from typing import Any
 
-from ..loader import Case, validate
+from ..input.loader import Case, validate
 
 Runner = Callable[[Case], Mapping[str, Any]]
 
@@ -43,7 +43,7 @@ def resolve_runner(runner: str | Runner) -> Runner:
         return runner
     mod, sep, func = str(runner).partition(":")
     if not sep or not mod or not func:
-        from ..errors import CaseError
+        from ..input.errors import CaseError
         raise CaseError(f"--runner = {runner!r}: allowed module:function, e.g. {DEFAULT_RUNNER}")
     return getattr(importlib.import_module(mod), func)
 
@@ -80,7 +80,7 @@ def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
             runner = resolve_runner(task["runner"])
             out = dict(runner(case))
             if case.requirements:  # a design check: its quantities and verdict, in the same row
-                from ..design_metrics import check_design
+                from .design_metrics import check_design
 
                 out.update(check_design(case, out, runner))
             for k, v in out.items():

@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 
-from ..loader import Case
+from ..input.loader import Case
 
 
 def canonical_json(case: Case) -> str:

@@ -30,7 +30,7 @@ from typing import Any
 
 from wear import InputError
 
-from ..errors import CaseError
+from ..input.errors import CaseError
 from . import store
 from .backends import Backend, connect_client, iter_rows
 from .estimate import describe

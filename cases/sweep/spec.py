@@ -21,7 +21,7 @@ A sweep file is TOML::
     [lhs.ranges]
     "flight.thickness_m" = [0.006, 0.010]
 
-    [requirements]                       # optional: a design check (cases.requirements)
+    [requirements]                       # optional: a design check (cases.input.requirements)
     life_hours_min = 500.0
 
 The parts present (grid, design list, hypercube) are crossed with each other:
@@ -51,9 +51,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import CaseError
-from ..loader import Case, load_case, read_toml, validate
-from ..schema import KEYS
+from ..input.errors import CaseError
+from ..input.loader import Case, load_case, read_toml, validate
+from ..input.schema import KEYS
 from .estimate import DEFAULT_MAX_DESIGNS, count_designs, describe
 from .ids import design_id
 
@@ -85,8 +85,8 @@ class Sweep:
 
     @property
     def requirements(self):
-        """The design check's :class:`cases.requirements.Requirements`, or None."""
-        from ..requirements import parse_requirements
+        """The design check's :class:`cases.input.requirements.Requirements`, or None."""
+        from ..input.requirements import parse_requirements
 
         return parse_requirements(dict(self.base.requirements), self.base.uncertainty) \
             if self.base.requirements else None

@@ -33,8 +33,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from ..errors import CaseError
-from ..schema import KEYS
+from ..input.errors import CaseError
+from ..input.schema import KEYS
 
 STORE_NAME = "results.sqlite"
 

@@ -12,11 +12,11 @@ from __future__ import annotations
 import wear
 from wear import mass_flow
 
-from ..loader import Case
+from ..input.loader import Case
 
 
 def _parts(case: Case):
-    from .. import adapters
+    from ..input import adapters
 
     return adapters.flight_geometry(case), adapters.bulk(case), adapters.kinematics(case)
 

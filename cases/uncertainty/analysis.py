@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from ..loader import Case
+from ..input.distributions import Uncertain, parse_uncertainty
+from ..input.loader import Case
 from ..sweep import Backend
-from .distributions import Uncertain, parse_uncertainty
 from .run import run_samples
 from .sampling import Design, make_design, marginal_error, pow2_floor
 from .scaling import rate_exponents

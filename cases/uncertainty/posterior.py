@@ -12,11 +12,11 @@ from typing import Any
 import numpy as np
 from scipy import special, stats
 
-from .. import adapters
-from ..errors import CaseError
+from ..input import adapters
+from ..input.distributions import Uncertain
+from ..input.errors import CaseError
+from ..input.loader import Case
 from ..life import SECONDS_PER_HOUR
-from ..loader import Case
-from .distributions import Uncertain
 from .readings import U_EPS, Inspections, thickness_at
 from .scaling import rate_exponents
 

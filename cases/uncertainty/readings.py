@@ -9,7 +9,7 @@ import numpy as np
 
 import wear.evolution as we
 
-from ..inspection import Inspection
+from ..input.inspection import Inspection
 
 U_EPS = 1e-12
 

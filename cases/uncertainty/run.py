@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..loader import Case
+from ..input.loader import Case
 from ..sweep import Backend, Design, Sweep, run_sweep
 from ..sweep.ids import design_id
 from ..sweep.store import store_path

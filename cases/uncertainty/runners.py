@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import adapters
+from ..input import adapters
+from ..input.loader import Case
 from ..life import SECONDS_PER_HOUR
-from ..loader import Case
 
 
 def thickness_life(case: Case) -> dict:

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import CaseError
-from .distributions import Uncertain
+from ..input.distributions import Uncertain
+from ..input.errors import CaseError
 
 
 @dataclass(frozen=True, eq=False)

@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
+from ..input.loader import Case
+from ..input.schema import KEYS
 from ..life import CRITERIA
-from ..loader import Case
-from ..schema import KEYS
 
 
 def rate_exponents(case: Case) -> dict[str, float]:

@@ -1,6 +1,6 @@
 """Bayesian updating of the uncertain inputs from inspections, and the remaining life.
 
-Data: inspections (``cases.inspection.read_inspections``), each a thickness profile
+Data: inspections (``cases.input.inspection.read_inspections``), each a thickness profile
 measured at radii r_k after T_i operating hours of a flight that was new at 0 h.
 
 Model: the wear model of the case with the inputs x (``wear.evolution``): the thickness
@@ -52,12 +52,12 @@ from typing import Any
 import numpy as np
 from scipy import special, stats
 
-from .. import adapters
-from ..inspection import Inspection
+from ..input import adapters
+from ..input.distributions import Uncertain
+from ..input.inspection import Inspection
+from ..input.loader import Case
 from ..life import SECONDS_PER_HOUR
-from ..loader import Case
 from ..sweep import Backend
-from .distributions import Uncertain
 from .posterior import Likelihood, Posterior, posterior  # noqa: F401  (their old place)
 from .readings import U_EPS, Inspections, thickness_at  # noqa: F401  (their old place)
 from .run import run_samples
@@ -126,7 +126,7 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
     """The rate factor that best explains every campaign (module doc): a vectorised scan of
     ln s over ``FIT_FACTOR_RANGE`` (within the key's schema range), refined by a parabola
     through the best three points; sd of ln s from the curvature."""
-    from ..schema import KEYS
+    from ..input.schema import KEYS
 
     c = case.deterministic()
     key = rate_key(c)
@@ -251,7 +251,7 @@ class Restart:
 def inspection_restart(case: Case, path: str | Path) -> Restart:
     """Read an inspection file and fit the rate to every campaign (MAP under the case's prior of
     the rate key where it has one, else weighted least squares); the restart state at that rate."""
-    from ..inspection import read_inspections
+    from ..input.inspection import read_inspections
     from .analysis import uncertain_keys
 
     items = read_inspections(path, case)
