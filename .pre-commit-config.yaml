@@ -10,6 +10,12 @@ repos:
         language: system
         types: [python]
         files: ^(wear|mesh|fem|cases)/
+      - id: ruff-format
+        name: ruff format --check (pyproject.toml [tool.ruff.format]; `ruff format` rewrites)
+        entry: ruff format --check
+        language: system
+        types: [python]
+        files: ^(wear|mesh|fem|cases)/
       - id: mypy
         name: mypy (pyproject.toml [tool.mypy])
         entry: mypy

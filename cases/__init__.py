@@ -41,5 +41,14 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'cases' has no attribute {name!r}")
 
 
-__all__ = ["Case", "CaseError", "DutyPoint", "LifeResult", "load_case", "SamplesResult", "predict_life", "run_life",
-           "run_life_samples"]
+__all__ = [
+    "Case",
+    "CaseError",
+    "DutyPoint",
+    "LifeResult",
+    "load_case",
+    "SamplesResult",
+    "predict_life",
+    "run_life",
+    "run_life_samples",
+]

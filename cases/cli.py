@@ -74,8 +74,8 @@ def _command_in(argv: list[str]) -> str | None:
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     """The parser; with ``argv`` naming a command, only that command's module is imported."""
     parser = argparse.ArgumentParser(
-        prog="flightlife",
-        description="Predict when the screw flight of a vertical screw conveyor must be replaced.")
+        prog="flightlife", description="Predict when the screw flight of a vertical screw conveyor must be replaced."
+    )
     parser.add_argument("--version", action=_Version, help="show the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     only = _command_in(sys.argv[1:] if argv is None else argv)

@@ -50,8 +50,7 @@ MOVED = {
     "cases.sweep.plots": "cases.report.sweep_plots",
     "cases.trend_plot": "cases.report.trend_plot",
     "cases.uncertainty.distributions": "cases.input.distributions",
-    "cases.uncertainty.plots": "cases.report.samples_plots"
-,
+    "cases.uncertainty.plots": "cases.report.samples_plots",
 }
 
 

@@ -21,5 +21,18 @@ from .loads import Loads
 from .material import Material
 from .plate import PlateResult, annular_plate, kirchhoff_coefficients
 
-__all__ = ["ELEMENTS", "ENDS", "REFUSED", "FemError", "Loads", "Material", "PlateResult", "StressResult",
-           "annular_plate", "element_spec", "kirchhoff_coefficients", "solve", "topology"]
+__all__ = [
+    "ELEMENTS",
+    "ENDS",
+    "REFUSED",
+    "FemError",
+    "Loads",
+    "Material",
+    "PlateResult",
+    "StressResult",
+    "annular_plate",
+    "element_spec",
+    "kirchhoff_coefficients",
+    "solve",
+    "topology",
+]

@@ -54,40 +54,53 @@ REQUIRED_BOUNDARIES = ("carrying", "shaft", "outer")
 class StressResult:
     """Deflection and stresses of the flight (SI). Arrays: per mesh vertex or quadrature point."""
 
-    tip_deflection_m: float            # largest |u| on the outer edge
-    tip_axial_deflection_m: float      # the outer edge's u_z of largest magnitude (negative: down)
-    weld_stress_pa: float              # linearised membrane + bending at the shaft: the failure stress
+    tip_deflection_m: float  # largest |u| on the outer edge
+    tip_axial_deflection_m: float  # the outer edge's u_z of largest magnitude (negative: down)
+    weld_stress_pa: float  # linearised membrane + bending at the shaft: the failure stress
     weld_membrane_pa: float
     weld_bending_pa: float
-    weld_corner_peak_pa: float         # raw singular corner peak (von Mises): reported, never used
-    max_von_mises_pa: float            # over quadrature points and element vertices (includes the corner peak)
+    weld_corner_peak_pa: float  # raw singular corner peak (von Mises): reported, never used
+    max_von_mises_pa: float  # over quadrature points and element vertices (includes the corner peak)
     max_principal_pa: float
-    peak_away_from_weld_pa: float      # largest von Mises at r - r_i >= 2 t (the worn region)
-    displacement_m: np.ndarray         # (n_vertices, 3)
-    nodal_von_mises_pa: np.ndarray     # (n_vertices,)
+    peak_away_from_weld_pa: float  # largest von Mises at r - r_i >= 2 t (the worn region)
+    displacement_m: np.ndarray  # (n_vertices, 3)
+    nodal_von_mises_pa: np.ndarray  # (n_vertices,)
     nodal_max_principal_pa: np.ndarray
-    von_mises_qp_pa: np.ndarray        # (n_elements, n_qp)
+    von_mises_qp_pa: np.ndarray  # (n_elements, n_qp)
     max_principal_qp_pa: np.ndarray
     weld: WeldStress
-    dofs: int                          # unknowns solved for (after clamping and periodicity)
+    dofs: int  # unknowns solved for (after clamping and periodicity)
     total_dofs: int
     solver: str
     element: str
     ends: str
-    applied_load_n: np.ndarray         # resultant of all applied loads (3,)
-    reaction_n: np.ndarray             # resultant of the clamp reactions (3,)
+    applied_load_n: np.ndarray  # resultant of all applied loads (3,)
+    reaction_n: np.ndarray  # resultant of the clamp reactions (3,)
     seconds: dict = field(default_factory=dict)
     dof_displacement_m: np.ndarray = None  # (3 N,) every DOF of the quadratic basis (for fem.sections)
-    applied_moment_nm: np.ndarray = None   # moment of the load vector about the origin (3,)
+    applied_moment_nm: np.ndarray = None  # moment of the load vector about the origin (3,)
     reaction_moment_nm: np.ndarray = None  # moment of the clamp reactions about the origin (3,)
-    away_offset_m: float = math.nan        # 2 t: the region of peak_away_from_weld_pa is r - r_i >= this
-    peak_by_offset: tuple = None           # (offsets_m, peaks_pa): :func:`peak_by_offset` of von_mises_qp_pa
+    away_offset_m: float = math.nan  # 2 t: the region of peak_away_from_weld_pa is r - r_i >= this
+    peak_by_offset: tuple = None  # (offsets_m, peaks_pa): :func:`peak_by_offset` of von_mises_qp_pa
 
     def summary(self) -> dict:
         """The scalar results, JSON-ready."""
-        keys = ("tip_deflection_m", "tip_axial_deflection_m", "weld_stress_pa", "weld_membrane_pa",
-                "weld_bending_pa", "weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa",
-                "peak_away_from_weld_pa", "dofs", "total_dofs", "solver", "element", "ends")
+        keys = (
+            "tip_deflection_m",
+            "tip_axial_deflection_m",
+            "weld_stress_pa",
+            "weld_membrane_pa",
+            "weld_bending_pa",
+            "weld_corner_peak_pa",
+            "max_von_mises_pa",
+            "max_principal_pa",
+            "peak_away_from_weld_pa",
+            "dofs",
+            "total_dofs",
+            "solver",
+            "element",
+            "ends",
+        )
         out = {k: getattr(self, k) for k in keys}
         out["applied_load_n"] = [float(v) for v in self.applied_load_n]
         out["reaction_n"] = [float(v) for v in self.reaction_n]
@@ -104,18 +117,18 @@ class Topology:
     spec: ElementSpec
     ends: str
     n_scalar: int
-    edofs: np.ndarray           # (nel, 3 nb) global vector DOFs per element
+    edofs: np.ndarray  # (nel, 3 nb) global vector DOFs per element
     pattern: blocks.BlockPattern
-    t: sp.csr_matrix | None     # u = T u_r (periodic); None: plain elimination
-    free: np.ndarray            # free vector DOFs (used when t is None)
-    shaft: np.ndarray           # scalar DOFs on the shaft (clamped)
-    outer: np.ndarray           # scalar DOFs on the outer edge
+    t: sp.csr_matrix | None  # u = T u_r (periodic); None: plain elimination
+    free: np.ndarray  # free vector DOFs (used when t is None)
+    shaft: np.ndarray  # scalar DOFs on the shaft (clamped)
+    outer: np.ndarray  # scalar DOFs on the outer edge
     shaft_elements: np.ndarray  # elements with a DOF on the shaft
-    shaft_local: np.ndarray     # (n_shaft_elements, nb) bool: local DOF on the shaft
+    shaft_local: np.ndarray  # (n_shaft_elements, nb) bool: local DOF on the shaft
     shaft_facets: np.ndarray
     reduction: blocks.Reduction | None = None  # K_r = T^T K T (or K[free][:, free]) on node blocks
-    upper: blocks.UpperScatter | None = None    # open ends: K_r's upper block triangle from the element blocks
-    dof_owner: np.ndarray | None = None         # (2, N): one (element, local DOF) of each scalar DOF
+    upper: blocks.UpperScatter | None = None  # open ends: K_r's upper block triangle from the element blocks
+    dof_owner: np.ndarray | None = None  # (2, N): one (element, local DOF) of each scalar DOF
 
     @property
     def element_dofs(self) -> np.ndarray:
@@ -140,12 +153,16 @@ def _check_mesh(flight_mesh: FlightMeshLike, spec: ElementSpec) -> None:
     mesh = flight_mesh.mesh
     kind = "hex" if isinstance(mesh, MeshHex) else "tet"
     if kind != spec.mesh_kind:
-        raise FemError(f"fem.element = {spec.name!r}: needs a {spec.mesh_kind} mesh, got {kind}; "
-                       f"allowed {'HexS2 or Hex2' if kind == 'hex' else 'TetP2'} on this mesh")
+        raise FemError(
+            f"fem.element = {spec.name!r}: needs a {spec.mesh_kind} mesh, got {kind}; "
+            f"allowed {'HexS2 or Hex2' if kind == 'hex' else 'TetP2'} on this mesh"
+        )
     missing = [b for b in REQUIRED_BOUNDARIES if b not in (mesh.boundaries or {})]
     if missing:
-        raise FemError(f"mesh.boundaries = {sorted(mesh.boundaries or {})}: missing {missing}; "
-                       f"allowed meshes from mesh.build_flight")
+        raise FemError(
+            f"mesh.boundaries = {sorted(mesh.boundaries or {})}: missing {missing}; "
+            f"allowed meshes from mesh.build_flight"
+        )
 
 
 def topology(flight_mesh: FlightMeshLike, element: str = "HexS2", ends: str = "helical", basis=None) -> Topology:
@@ -174,8 +191,13 @@ def _stored_topology(flight_mesh: FlightMeshLike, spec: ElementSpec) -> Topology
     from . import store
 
     mesh = flight_mesh.mesh
-    parts = (np.asarray(mesh.t), np.asarray(mesh.boundaries["shaft"]), np.asarray(mesh.boundaries["outer"]),
-             mesh.p.shape, spec.name)
+    parts = (
+        np.asarray(mesh.t),
+        np.asarray(mesh.boundaries["shaft"]),
+        np.asarray(mesh.boundaries["outer"]),
+        mesh.p.shape,
+        spec.name,
+    )
     arrays = store.load("topology", parts)
     if arrays is not None:
         try:
@@ -200,27 +222,62 @@ def _node_pattern(a: dict, prefix: str) -> blocks.NodePattern:
 def _topology_arrays(t: Topology) -> dict:
     """An open model's :class:`Topology` as named arrays (``fem.store``), :func:`_topology_from_arrays`' input."""
     r, u = t.reduction, t.upper
-    return {"n_scalar": np.asarray(t.n_scalar), "edofs": t.edofs, "free": t.free, "shaft": t.shaft,
-            "outer": t.outer, "shaft_elements": t.shaft_elements, "shaft_local": t.shaft_local,
-            "shaft_facets": t.shaft_facets, "pattern.pos": t.pattern.pos,
-            **_node_pattern_arrays("pattern.nodes", t.pattern.nodes),
-            "reduction.keep": r.keep, "reduction.target": r.target, "reduction.rot_left": r.rot_left,
-            "reduction.rot_right": r.rot_right, "reduction.rotation": r.rotation,
-            "reduction.one_to_one": np.asarray(r.one_to_one), **_node_pattern_arrays("reduction.reduced", r.reduced),
-            "upper.columns": u.columns, "upper.target": u.target, "upper.per_element": np.asarray(u.per_element),
-            **_node_pattern_arrays("upper.upper", u.upper), "dof_owner": t.dof_owner}
+    return {
+        "n_scalar": np.asarray(t.n_scalar),
+        "edofs": t.edofs,
+        "free": t.free,
+        "shaft": t.shaft,
+        "outer": t.outer,
+        "shaft_elements": t.shaft_elements,
+        "shaft_local": t.shaft_local,
+        "shaft_facets": t.shaft_facets,
+        "pattern.pos": t.pattern.pos,
+        **_node_pattern_arrays("pattern.nodes", t.pattern.nodes),
+        "reduction.keep": r.keep,
+        "reduction.target": r.target,
+        "reduction.rot_left": r.rot_left,
+        "reduction.rot_right": r.rot_right,
+        "reduction.rotation": r.rotation,
+        "reduction.one_to_one": np.asarray(r.one_to_one),
+        **_node_pattern_arrays("reduction.reduced", r.reduced),
+        "upper.columns": u.columns,
+        "upper.target": u.target,
+        "upper.per_element": np.asarray(u.per_element),
+        **_node_pattern_arrays("upper.upper", u.upper),
+        "dof_owner": t.dof_owner,
+    }
 
 
 def _topology_from_arrays(a: dict, spec: ElementSpec) -> Topology:
-    red = blocks.Reduction(keep=a["reduction.keep"], target=a["reduction.target"], rot_left=a["reduction.rot_left"],
-                           rot_right=a["reduction.rot_right"], rotation=a["reduction.rotation"],
-                           reduced=_node_pattern(a, "reduction.reduced"), one_to_one=bool(a["reduction.one_to_one"]))
-    upper = blocks.UpperScatter(_node_pattern(a, "upper.upper"), a["upper.columns"], a["upper.target"],
-                                int(a["upper.per_element"]))
-    return Topology(spec, "open", int(a["n_scalar"]), a["edofs"], blocks.BlockPattern(_node_pattern(a, "pattern.nodes"),
-                                                                                       a["pattern.pos"]),
-                    None, a["free"], a["shaft"], a["outer"], a["shaft_elements"], a["shaft_local"], a["shaft_facets"],
-                    red, upper, a["dof_owner"])
+    red = blocks.Reduction(
+        keep=a["reduction.keep"],
+        target=a["reduction.target"],
+        rot_left=a["reduction.rot_left"],
+        rot_right=a["reduction.rot_right"],
+        rotation=a["reduction.rotation"],
+        reduced=_node_pattern(a, "reduction.reduced"),
+        one_to_one=bool(a["reduction.one_to_one"]),
+    )
+    upper = blocks.UpperScatter(
+        _node_pattern(a, "upper.upper"), a["upper.columns"], a["upper.target"], int(a["upper.per_element"])
+    )
+    return Topology(
+        spec,
+        "open",
+        int(a["n_scalar"]),
+        a["edofs"],
+        blocks.BlockPattern(_node_pattern(a, "pattern.nodes"), a["pattern.pos"]),
+        None,
+        a["free"],
+        a["shaft"],
+        a["outer"],
+        a["shaft_elements"],
+        a["shaft_local"],
+        a["shaft_facets"],
+        red,
+        upper,
+        a["dof_owner"],
+    )
 
 
 def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, basis) -> Topology:
@@ -228,8 +285,10 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     g = flight_mesh.geometry
     extent = float(flight_mesh.extent_rad)
     if ends == "translation" and abs(_turns(extent) - round(_turns(extent))) > 1e-9:
-        raise FemError(f"fem.ends = 'translation': needs whole turns, extent = "
-                       f"{math.degrees(extent):g} deg; allowed a multiple of 360 deg (or ends = 'helical')")
+        raise FemError(
+            f"fem.ends = 'translation': needs whole turns, extent = "
+            f"{math.degrees(extent):g} deg; allowed a multiple of 360 deg (or ends = 'helical')"
+        )
     if basis is None:  # numbering and DOF locations only: no CellBasis (fem.cells.Numbering)
         basis = Numbering(mesh, spec.make())
     n = basis.N
@@ -258,9 +317,23 @@ def _build_topology(flight_mesh: FlightMeshLike, spec: ElementSpec, ends: str, b
     on_shaft[shaft] = True
     sel = on_shaft[basis.element_dofs]  # (nb, nel)
     shaft_elements = np.flatnonzero(sel.any(axis=0))
-    return Topology(spec, ends, n, edofs, pat, t, free, shaft, outer, shaft_elements,
-                    sel[:, shaft_elements].T.copy(), np.asarray(mesh.boundaries["shaft"]), red,
-                    blocks.upper_scatter(pat, red) if ends == "open" else None, dof_owner(basis.element_dofs, n))
+    return Topology(
+        spec,
+        ends,
+        n,
+        edofs,
+        pat,
+        t,
+        free,
+        shaft,
+        outer,
+        shaft_elements,
+        sel[:, shaft_elements].T.copy(),
+        np.asarray(mesh.boundaries["shaft"]),
+        red,
+        blocks.upper_scatter(pat, red) if ends == "open" else None,
+        dof_owner(basis.element_dofs, n),
+    )
 
 
 def dof_owner(element_dofs: np.ndarray, n: int) -> np.ndarray:
@@ -312,8 +385,15 @@ def carrying_values(mesh, spec: ElementSpec, loads: Loads, geometry: HelicoidGeo
     return geometry_values(mesh, ref)
 
 
-def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: str = "helical",
-          element: str = "HexS2", solver: str = "auto", recover: str = "all") -> StressResult:
+def solve(
+    flight_mesh: FlightMeshLike,
+    material: Material,
+    loads: Loads,
+    ends: str = "helical",
+    element: str = "HexS2",
+    solver: str = "auto",
+    recover: str = "all",
+) -> StressResult:
     """Solve linear elasticity on ``flight_mesh`` clamped at ``shaft``, ``outer`` free.
 
     ``ends``: 'helical' (periodic sector or turn: u_end = R(extent) u_start), 'translation'
@@ -356,12 +436,30 @@ def solve(flight_mesh: FlightMeshLike, material: Material, loads: Loads, ends: s
     t5 = time.perf_counter()
     sec["recovery"] = t5 - t4
     sec["total"] = t5 - t0
-    return StressResult(**res, dofs=topo.dofs, total_dofs=3 * topo.n_scalar, solver=name,
-                        element=spec.name, ends=ends, seconds=sec, dof_displacement_m=u)
+    return StressResult(
+        **res,
+        dofs=topo.dofs,
+        total_dofs=3 * topo.n_scalar,
+        solver=name,
+        element=spec.name,
+        ends=ends,
+        seconds=sec,
+        dof_displacement_m=u,
+    )
 
 
-def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Material, f, u, fe_body, fe_face,
-             fb, fields: bool = True) -> dict:
+def _recover(
+    flight_mesh: FlightMeshLike,
+    basis,
+    topo: Topology,
+    material: Material,
+    f,
+    u,
+    fe_body,
+    fe_face,
+    fb,
+    fields: bool = True,
+) -> dict:
     """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants (without
     ``fields``: no stress field, peak or corner value, :data:`RECOVER` "weld")."""
     uu = u.reshape(-1, 3)
@@ -373,26 +471,41 @@ def _recover(flight_mesh: FlightMeshLike, basis, topo: Topology, material: Mater
     out = dict(
         tip_deflection_m=float(np.linalg.norm(tip[i_tip])),
         tip_axial_deflection_m=float(tip[int(np.argmax(np.abs(tip[:, 2]))), 2]),
-        weld_stress_pa=weld.stress_pa, weld_membrane_pa=weld.membrane_pa,
-        weld_bending_pa=weld.bending_pa, away_offset_m=2.0 * t_root,
-        displacement_m=uu[:flight_mesh.mesh.nvertices].copy(), weld=weld,
-        applied_load_n=f.reshape(-1, 3).sum(axis=0), reaction_n=r_sh.sum(axis=0),
+        weld_stress_pa=weld.stress_pa,
+        weld_membrane_pa=weld.membrane_pa,
+        weld_bending_pa=weld.bending_pa,
+        away_offset_m=2.0 * t_root,
+        displacement_m=uu[: flight_mesh.mesh.nvertices].copy(),
+        weld=weld,
+        applied_load_n=f.reshape(-1, 3).sum(axis=0),
+        reaction_n=r_sh.sum(axis=0),
         applied_moment_nm=applied_moment(basis, topo, f),
-        reaction_moment_nm=np.cross(x_sh, r_sh).sum(axis=0))
+        reaction_moment_nm=np.cross(x_sh, r_sh).sum(axis=0),
+    )
     if not fields:
         return {**out, **dict.fromkeys(FIELD_VALUES, math.nan), **dict.fromkeys(FIELD_ARRAYS)}
     st = stresses(flight_mesh.mesh, basis, uu, material)
     corner_peak, peak_away, by_offset = peaks(flight_mesh, basis, topo, st, t_root)
     return dict(
-        out, weld_corner_peak_pa=corner_peak,
+        out,
+        weld_corner_peak_pa=corner_peak,
         max_von_mises_pa=float(max(st.von_mises_qp.max(), st.von_mises_vertex.max())),
         max_principal_pa=float(max(st.max_principal_qp.max(), st.max_principal_vertex.max())),
-        peak_away_from_weld_pa=peak_away, peak_by_offset=by_offset, nodal_von_mises_pa=st.nodal_von_mises,
-        nodal_max_principal_pa=st.nodal_max_principal, von_mises_qp_pa=st.von_mises_qp,
-        max_principal_qp_pa=st.max_principal_qp)
+        peak_away_from_weld_pa=peak_away,
+        peak_by_offset=by_offset,
+        nodal_von_mises_pa=st.nodal_von_mises,
+        nodal_max_principal_pa=st.nodal_max_principal,
+        von_mises_qp_pa=st.von_mises_qp,
+        max_principal_qp_pa=st.max_principal_qp,
+    )
 
 
 #: The StressResult values and arrays of the stress fields (NaN / None with ``recover="weld"``).
 FIELD_VALUES = ("weld_corner_peak_pa", "max_von_mises_pa", "max_principal_pa", "peak_away_from_weld_pa")
-FIELD_ARRAYS = ("peak_by_offset", "nodal_von_mises_pa", "nodal_max_principal_pa", "von_mises_qp_pa",
-                "max_principal_qp_pa")
+FIELD_ARRAYS = (
+    "peak_by_offset",
+    "nodal_von_mises_pa",
+    "nodal_max_principal_pa",
+    "von_mises_qp_pa",
+    "max_principal_qp_pa",
+)

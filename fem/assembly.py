@@ -76,12 +76,12 @@ def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray |
         hi = min(nel, lo + CACHE_CHUNK)
         g = grads[:, :, lo:hi]
         gw = g * dx[lo:hi]  # in grads' memory order (np.multiply's order "K")
-        w = work[:, :, :hi - lo]
+        w = work[:, :, : hi - lo]
         for i in range(dim):
             for j in range(i, dim):
                 np.matmul(gw[:, i].transpose(1, 0, 2), g[:, j].transpose(1, 2, 0), out=w[i, j])
         _combine(w, lam_e[lo:hi, None, None], mu_e[lo:hi, None, None])
-        np.copyto(flat[lo * nb2:hi * nb2], w.reshape(dim * dim, -1).T)  # one pass into the node blocks
+        np.copyto(flat[lo * nb2 : hi * nb2], w.reshape(dim * dim, -1).T)  # one pass into the node blocks
     if res is not out:
         out[...] = res
     return out

@@ -91,7 +91,7 @@ class BlockPattern:
     the block each of its nb x nb node pairs lands in."""
 
     nodes: NodePattern
-    pos: np.ndarray           # (nel, nb, nb) block index of each element node pair
+    pos: np.ndarray  # (nel, nb, nb) block index of each element node pair
 
     @property
     def n(self) -> int:
@@ -113,11 +113,12 @@ class BlockPattern:
         (``fem.assembly.element_blocks``), by :func:`add_blocks` (added into ``out`` if given): no
         (3 nb)^2 index array is ever formed."""
         c = element_blocks.shape[0]
-        return add_blocks(self.pos[lo:lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nnz, out=out)
+        return add_blocks(self.pos[lo : lo + c].reshape(-1), element_blocks.reshape(-1, 3, 3), self.nnz, out=out)
 
 
-def add_blocks(target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None,
-               out: np.ndarray | None = None) -> np.ndarray:
+def add_blocks(
+    target: np.ndarray, blocks: np.ndarray, nnz: int, columns: np.ndarray | None = None, out: np.ndarray | None = None
+) -> np.ndarray:
     """out[t] += the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3) (``out`` None: a new
     zero array): one product of a 0/1 scatter matrix (nnz x m, one entry per column, built from
     ``target`` as it is, no sort) with the blocks as rows of 9 (scipy's compiled CSC kernel; measured
@@ -189,13 +190,13 @@ class Reduction:
     block pattern at ``target``: index maps fixed per topology.
     """
 
-    keep: np.ndarray           # (nkept,) blocks of K that survive
-    target: np.ndarray         # (nkept,) their block in K_r
-    rot_left: np.ndarray       # (nkept,) the row node is a slave
-    rot_right: np.ndarray      # (nkept,) the column node is a slave
-    rotation: np.ndarray       # (3, 3)
+    keep: np.ndarray  # (nkept,) blocks of K that survive
+    target: np.ndarray  # (nkept,) their block in K_r
+    rot_left: np.ndarray  # (nkept,) the row node is a slave
+    rot_right: np.ndarray  # (nkept,) the column node is a slave
+    rotation: np.ndarray  # (3, 3)
     reduced: NodePattern
-    one_to_one: bool = False   # target == arange: no block of K_r is a sum (no slaves), K_r is a gather
+    one_to_one: bool = False  # target == arange: no block of K_r is a sum (no slaves), K_r is a gather
 
     def reduce(self, k: sp.bsr_matrix) -> sp.bsr_matrix:
         """K_r as node blocks (BSR, sorted block indices: ``fem.solvers`` hands its upper block
@@ -210,8 +211,7 @@ class Reduction:
         return sp.bsr_matrix((out, self.reduced.indices, self.reduced.indptr), shape=(n, n))
 
 
-def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
-              rotation: np.ndarray | None) -> Reduction:
+def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray, rotation: np.ndarray | None) -> Reduction:
     """The :class:`Reduction` of ``pattern`` for the node map (``node_map``)."""
     npat = pattern.nodes
     r, c = npat.rows(), npat.indices.astype(np.int64)
@@ -219,8 +219,15 @@ def reduction(pattern: BlockPattern, node_col: np.ndarray, slave: np.ndarray,
     m = int(node_col.max()) + 1 if node_col.size else 0
     red, target = node_pattern(node_col[r[keep]], node_col[c[keep]], m)
     rot = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
-    return Reduction(keep=keep, target=target, rot_left=slave[r[keep]], rot_right=slave[c[keep]], rotation=rot,
-                     reduced=red, one_to_one=bool(np.array_equal(target, np.arange(target.size))))
+    return Reduction(
+        keep=keep,
+        target=target,
+        rot_left=slave[r[keep]],
+        rot_right=slave[c[keep]],
+        rotation=rot,
+        reduced=red,
+        one_to_one=bool(np.array_equal(target, np.arange(target.size))),
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -238,10 +245,10 @@ class UpperScatter:
     the scatter 4.0 ms against 5.2 ms for the whole K, and no gather (3.1 ms) or mask (3.0 ms).
     """
 
-    upper: NodePattern        # the upper block triangle of K_r (int32 indices)
-    columns: np.ndarray       # (nel nb^2 + 1,) int32: element block i lands at target[columns[i]:columns[i + 1]]
-    target: np.ndarray        # (m,) int32: the triangle's block of each landing element block
-    per_element: int          # nb^2
+    upper: NodePattern  # the upper block triangle of K_r (int32 indices)
+    columns: np.ndarray  # (nel nb^2 + 1,) int32: element block i lands at target[columns[i]:columns[i + 1]]
+    target: np.ndarray  # (m,) int32: the triangle's block of each landing element block
+    per_element: int  # nb^2
 
     @property
     def n(self) -> int:
@@ -259,9 +266,10 @@ class UpperScatter:
         """The triangle's blocks (nnz, 3, 3) of the node blocks (c, nb, nb, 3, 3) of elements lo .. lo + c
         (added into ``out`` if given)."""
         a, b = lo * self.per_element, (lo + element_blocks.shape[0]) * self.per_element
-        ptr = self.columns[a:b + 1]
-        return add_blocks(self.target[ptr[0]:ptr[-1]], element_blocks.reshape(-1, 3, 3), self.nnz,
-                          ptr - ptr[0], out=out)
+        ptr = self.columns[a : b + 1]
+        return add_blocks(
+            self.target[ptr[0] : ptr[-1]], element_blocks.reshape(-1, 3, 3), self.nnz, ptr - ptr[0], out=out
+        )
 
 
 def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
@@ -283,8 +291,9 @@ def upper_scatter(pattern: BlockPattern, red: Reduction) -> UpperScatter:
     return UpperScatter(upper, columns, lands[hit].astype(np.int32), per_element)
 
 
-def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int | None = None,
-              scatter_pass: int | None = None) -> sp.bsr_matrix:
+def stiffness(
+    basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int | None = None, scatter_pass: int | None = None
+) -> sp.bsr_matrix:
     """Global stiffness as node blocks (BSR): one range of elements per ``fem.threads`` thread (ranges
     of at most ``chunk`` elements if given), each in passes of :data:`SCATTER_PASS` elements whose
     node blocks (``fem.assembly.element_blocks``) are scattered by :meth:`BlockPattern.scatter` (or,
@@ -307,8 +316,9 @@ def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int |
         buf = np.empty((max(1, min(step, hi - lo)), nb, nb, 3, 3))
         for a in range(lo, hi, step):
             b = min(hi, a + step)
-            pattern.scatter(a, element_blocks(grads_all[:, :, a:b], basis.dx[a:b], lam_e[a:b], mu_e[a:b],
-                                              out=buf[:b - a]), out=out)
+            pattern.scatter(
+                a, element_blocks(grads_all[:, :, a:b], basis.dx[a:b], lam_e[a:b], mu_e[a:b], out=buf[: b - a]), out=out
+            )
         return out
 
     # one range per thread (each holds one global array: ``chunk`` splits further, e.g. the tests')
@@ -319,8 +329,9 @@ def stiffness(basis, pattern: BlockPattern | UpperScatter, lam, mu, chunk: int |
     return pattern.bsr(out)
 
 
-def node_map(n: int, indep: np.ndarray, masters: np.ndarray | None = None,
-             slaves: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def node_map(
+    n: int, indep: np.ndarray, masters: np.ndarray | None = None, slaves: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(node_col, slave) of ``fem.constraints.transformation``'s map: independent nodes numbered
     in order, each slave on its master's number (clamped, -1, when the master is clamped)."""
     col = np.full(n, -1, dtype=np.int64)

@@ -41,16 +41,16 @@ CELL_REFERENCES: LruCache[CellReference] = LruCache(16)
 class CellReference:
     """What depends on the element, the quadrature points and the mesh topology only."""
 
-    elem: object              # the skfem element
-    X: np.ndarray             # reference quadrature points (dim, nq)
-    W: np.ndarray             # weights (nq,)
-    phi: np.ndarray           # basis values (nb, nq)
-    dphi: np.ndarray          # reference basis gradients (nb, dim, nq)
-    geo_n: np.ndarray         # geometric (vertex) basis values (nv, nq)
-    geo_dn: np.ndarray        # geometric basis gradients (nv, dim, nq)
-    geo_at_dofs: np.ndarray   # geometric basis values at the element's reference DOF locations (nv, nloc)
+    elem: object  # the skfem element
+    X: np.ndarray  # reference quadrature points (dim, nq)
+    W: np.ndarray  # weights (nq,)
+    phi: np.ndarray  # basis values (nb, nq)
+    dphi: np.ndarray  # reference basis gradients (nb, dim, nq)
+    geo_n: np.ndarray  # geometric (vertex) basis values (nv, nq)
+    geo_dn: np.ndarray  # geometric basis gradients (nv, dim, nq)
+    geo_at_dofs: np.ndarray  # geometric basis values at the element's reference DOF locations (nv, nloc)
     element_dofs: np.ndarray  # (nb, nel)
-    n_dofs: int               # scalar DOFs (skfem's ``Basis.N``)
+    n_dofs: int  # scalar DOFs (skfem's ``Basis.N``)
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,10 +58,10 @@ class CellValues:
     """Cell quadrature data of one geometry (duck-types skfem's CellBasis where fem uses it)."""
 
     ref: CellReference
-    p: np.ndarray             # mesh vertices (dim, nv_mesh)
-    t: np.ndarray             # connectivity (nv, nel)
-    grads: np.ndarray         # physical gradients (nb, dim, nel, nq)
-    dx: np.ndarray            # |det J| w (nel, nq)
+    p: np.ndarray  # mesh vertices (dim, nv_mesh)
+    t: np.ndarray  # connectivity (nv, nel)
+    grads: np.ndarray  # physical gradients (nb, dim, nel, nq)
+    dx: np.ndarray  # |det J| w (nel, nq)
 
     @property
     def elem(self):
@@ -84,8 +84,10 @@ class CellValues:
         from skfem.element import DiscreteField
 
         nel, nq = self.dx.shape
-        return [(DiscreteField(value=np.broadcast_to(self.ref.phi[a], (nel, nq)), grad=self.grads[a]),)
-                for a in range(self.Nbfun)]
+        return [
+            (DiscreteField(value=np.broadcast_to(self.ref.phi[a], (nel, nq)), grad=self.grads[a]),)
+            for a in range(self.Nbfun)
+        ]
 
     def global_coordinates(self) -> np.ndarray:
         """Quadrature points in physical space (dim, nel, nq)."""
@@ -100,8 +102,9 @@ class CellValues:
         return out
 
 
-def cell_reference(mesh, elem, quadrature: tuple[np.ndarray, np.ndarray], element_dofs: np.ndarray,
-                   n_dofs: int) -> CellReference:
+def cell_reference(
+    mesh, elem, quadrature: tuple[np.ndarray, np.ndarray], element_dofs: np.ndarray, n_dofs: int
+) -> CellReference:
     """The cached :class:`CellReference` of ``elem`` on ``mesh``'s topology at ``quadrature``."""
     x_ref, w = (np.asarray(q, dtype=float) for q in quadrature)
     key = (array_key(mesh.t), type(elem).__name__, x_ref.tobytes(), w.tobytes())
@@ -113,9 +116,18 @@ def _build_cell_reference(mesh, elem, x_ref: np.ndarray, w: np.ndarray, element_
     phi, dphi = zip(*(elem.lbasis(x_ref, a) for a in range(elem.doflocs.shape[0])))
     gn, gdn = zip(*(vel.lbasis(x_ref, k) for k in range(mesh.t.shape[0])))
     at_dofs = np.stack([vel.lbasis(elem.doflocs.T, k)[0] for k in range(mesh.t.shape[0])])
-    return CellReference(elem=elem, X=x_ref, W=w, phi=np.stack(phi), dphi=np.stack(dphi), geo_n=np.stack(gn),
-                        geo_dn=np.stack(gdn), geo_at_dofs=at_dofs, element_dofs=np.asarray(element_dofs),
-                        n_dofs=int(n_dofs))
+    return CellReference(
+        elem=elem,
+        X=x_ref,
+        W=w,
+        phi=np.stack(phi),
+        dphi=np.stack(dphi),
+        geo_n=np.stack(gn),
+        geo_dn=np.stack(gdn),
+        geo_at_dofs=at_dofs,
+        element_dofs=np.asarray(element_dofs),
+        n_dofs=int(n_dofs),
+    )
 
 
 def jacobians(p: np.ndarray, t: np.ndarray, geo_dn: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -144,13 +156,19 @@ def _det_inv(jac: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ``MappingIsoparametric.detDF`` / ``invDF``, vectorised over elements and points."""
     (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = jac  # the rows a, b, c of J
     # cof[i] = the i-th row of the cofactor matrix: b x c, c x a, a x b
-    cof = np.array([[b1 * c2 - b2 * c1, b2 * c0 - b0 * c2, b0 * c1 - b1 * c0],
-                    [c1 * a2 - c2 * a1, c2 * a0 - c0 * a2, c0 * a1 - c1 * a0],
-                    [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]])
+    cof = np.array(
+        [
+            [b1 * c2 - b2 * c1, b2 * c0 - b0 * c2, b0 * c1 - b1 * c0],
+            [c1 * a2 - c2 * a1, c2 * a0 - c0 * a2, c0 * a1 - c1 * a0],
+            [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0],
+        ]
+    )
     det = a0 * cof[0, 0] + a1 * cof[0, 1] + a2 * cof[0, 2]
     if np.any(det == 0.0):
-        raise FemError("mesh elements = degenerate: allowed elements with a non-zero Jacobian determinant "
-                       "(the flight is worn to a film or an element is a sliver)")
+        raise FemError(
+            "mesh elements = degenerate: allowed elements with a non-zero Jacobian determinant "
+            "(the flight is worn to a film or an element is a sliver)"
+        )
     # (J^-1)_ji = cof_ij / det: cof[i] is the i-th row of the cofactor matrix
     inv = np.swapaxes(cof, 0, 1) / det
     return jac, det, inv
@@ -175,8 +193,14 @@ def dofs(mesh, elem):
     return DOFS.get((array_key(mesh.t), type(elem).__name__), lambda: Dofs(mesh, elem))
 
 
-def cell_values(mesh, elem, element_dofs: np.ndarray, n_dofs: int, intorder: int | None = None,
-                quadrature: tuple[np.ndarray, np.ndarray] | None = None) -> CellValues:
+def cell_values(
+    mesh,
+    elem,
+    element_dofs: np.ndarray,
+    n_dofs: int,
+    intorder: int | None = None,
+    quadrature: tuple[np.ndarray, np.ndarray] | None = None,
+) -> CellValues:
     """Cell quadrature data of ``mesh``'s current geometry (see the module docstring).
 
     ``quadrature`` (points, weights) or ``intorder`` (skfem's rule of that degree), as for
@@ -234,7 +258,7 @@ class Numbering:
         f = np.asarray(facets, dtype=np.int64)
         parent = self.mesh.f2t[0, f]
         local = np.argmax(self.mesh.t2f[:, parent] == f, axis=0)  # (nf,) the facet's place in its parent
-        on = local_facet_dofs(self.mesh, self.elem)[local]         # (nf, nb)
+        on = local_facet_dofs(self.mesh, self.elem)[local]  # (nf, nb)
         return np.unique(self.element_dofs[:, parent].T[on])
 
 

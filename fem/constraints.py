@@ -42,29 +42,36 @@ def nearest(points: np.ndarray, queries: np.ndarray) -> tuple[np.ndarray, np.nda
     idx = np.empty(queries.shape[1], dtype=np.int64)
     step = max(1, 2**22 // points.shape[1])  # bounded temporary: about 4M distances per chunk
     for lo in range(0, queries.shape[1], step):
-        d2 = ((queries[:, lo:lo + step, None] - points[:, None, :]) ** 2).sum(axis=0)
+        d2 = ((queries[:, lo : lo + step, None] - points[:, None, :]) ** 2).sum(axis=0)
         i = np.argmin(d2, axis=1)
-        idx[lo:lo + step] = i
-        dist[lo:lo + step] = np.sqrt(d2[np.arange(i.size), i])
+        idx[lo : lo + step] = i
+        dist[lo : lo + step] = np.sqrt(d2[np.arange(i.size), i])
     return dist, idx
 
 
-def match_periodic(doflocs: np.ndarray, start: np.ndarray, end: np.ndarray, angle_rad: float,
-                   shift_m: float, tol_m: float) -> np.ndarray:
+def match_periodic(
+    doflocs: np.ndarray, start: np.ndarray, end: np.ndarray, angle_rad: float, shift_m: float, tol_m: float
+) -> np.ndarray:
     """For each scalar DOF in ``start``, the DOF in ``end`` at its image; FemError if none."""
     img = rotation_z(angle_rad) @ doflocs[:, start] + np.array([[0.0], [0.0], [shift_m]])
     dist, idx = nearest(doflocs[:, end], img)
     worst = float(np.max(dist)) if dist.size else 0.0
     if start.size != end.size or worst > tol_m:
-        raise FemError(f"ends = 'periodic': end face is not the image of the start face "
-                       f"(worst mismatch {worst:.3g} m, allowed {tol_m:.3g} m; "
-                       f"{start.size} start vs {end.size} end DOFs)")
+        raise FemError(
+            f"ends = 'periodic': end face is not the image of the start face "
+            f"(worst mismatch {worst:.3g} m, allowed {tol_m:.3g} m; "
+            f"{start.size} start vs {end.size} end DOFs)"
+        )
     return end[idx]
 
 
-def transformation(n_scalar: int, clamped: np.ndarray, masters: np.ndarray | None = None,
-                   slaves: np.ndarray | None = None, rotation: np.ndarray | None = None
-                   ) -> tuple[sp.csr_matrix, np.ndarray]:
+def transformation(
+    n_scalar: int,
+    clamped: np.ndarray,
+    masters: np.ndarray | None = None,
+    slaves: np.ndarray | None = None,
+    rotation: np.ndarray | None = None,
+) -> tuple[sp.csr_matrix, np.ndarray]:
     """T (3 n, 3 m) with u = T u_r, and the scalar DOFs that are independent (m of them).
 
     ``slaves[i]`` follows ``masters[i]`` rotated by ``rotation``. A pair in which either
@@ -81,8 +88,10 @@ def transformation(n_scalar: int, clamped: np.ndarray, masters: np.ndarray | Non
         masters, slaves = masters[keep], slaves[keep]
         slave_mask[slaves] = True
         if np.any(slave_mask[masters]):
-            raise FemError("ends = 'periodic': a DOF is both on the start and on the end face "
-                           "(allowed: disjoint end faces, e.g. a cut ring)")
+            raise FemError(
+                "ends = 'periodic': a DOF is both on the start and on the end face "
+                "(allowed: disjoint end faces, e.g. a cut ring)"
+            )
     indep = np.flatnonzero(~clamped_mask & ~slave_mask)
     col = np.full(n_scalar, -1, dtype=np.int64)
     col[indep] = np.arange(indep.size)
@@ -96,7 +105,8 @@ def transformation(n_scalar: int, clamped: np.ndarray, masters: np.ndarray | Non
         rows.append((3 * slaves[:, None, None] + ii).ravel())
         cols.append((3 * col[masters][:, None, None] + jj).ravel())
         vals.append(np.broadcast_to(r, (slaves.size, 3, 3)).ravel())
-    t = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(3 * n_scalar, 3 * indep.size))
+    t = sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(3 * n_scalar, 3 * indep.size)
+    )
     t.eliminate_zeros()
     return t, indep

@@ -19,14 +19,15 @@ class ElementSpec:
     """A finite element choice: skfem element, mesh kind, quadrature order, export type."""
 
     name: str
-    mesh_kind: str        # "hex" or "tet"
-    intorder: int         # for the stiffness (exact on affine cells / full Gauss on hexes)
-    inp_type: str         # CalculiX/Abaqus element written by fem.inp
-    inp_nodes: int        # nodes per exported element
+    mesh_kind: str  # "hex" or "tet"
+    intorder: int  # for the stiffness (exact on affine cells / full Gauss on hexes)
+    inp_type: str  # CalculiX/Abaqus element written by fem.inp
+    inp_nodes: int  # nodes per exported element
 
     def make(self):
-        return {"HexS2": ElementHexS2, "Hex2": ElementHex2, "TetP2": ElementTetP2,
-                STUDY_TETP1: ElementTetP1}[self.name]()
+        return {"HexS2": ElementHexS2, "Hex2": ElementHex2, "TetP2": ElementTetP2, STUDY_TETP1: ElementTetP1}[
+            self.name
+        ]()
 
 
 ELEMENTS: dict[str, ElementSpec] = {
@@ -54,8 +55,9 @@ def element_spec(name: str) -> ElementSpec:
     if name in STUDY_ONLY:
         return STUDY_ONLY[name]
     if name in REFUSED:
-        raise FemError(f"fem.element = {name!r}: refused, {REFUSED[name]}; "
-                       f"allowed one of {', '.join(repr(k) for k in ELEMENTS)}")
+        raise FemError(
+            f"fem.element = {name!r}: refused, {REFUSED[name]}; allowed one of {', '.join(repr(k) for k in ELEMENTS)}"
+        )
     if name not in ELEMENTS:
         raise out_of_range("fem.element", name, "one of " + ", ".join(repr(k) for k in ELEMENTS))
     return ELEMENTS[name]

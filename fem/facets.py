@@ -37,13 +37,13 @@ FACET_REFERENCES: LruCache[FacetReference] = LruCache(16)
 class FacetReference:
     """What depends on the topology only: facets, parents, reference points, basis values."""
 
-    find: np.ndarray          # facet indices
-    tind: np.ndarray          # parent element of each facet
-    X: np.ndarray             # quadrature points on the reference facet (dim - 1, nq)
-    W: np.ndarray             # their weights (nq,)
-    Y: np.ndarray             # the same points in each parent's reference element (dim, nf, nq)
-    n_ref: np.ndarray         # outward reference normal of each facet in its parent (dim, nf)
-    phi: np.ndarray           # parent basis values at Y (nb, nf, nq): mapping-independent for H1
+    find: np.ndarray  # facet indices
+    tind: np.ndarray  # parent element of each facet
+    X: np.ndarray  # quadrature points on the reference facet (dim - 1, nq)
+    W: np.ndarray  # their weights (nq,)
+    Y: np.ndarray  # the same points in each parent's reference element (dim, nf, nq)
+    n_ref: np.ndarray  # outward reference normal of each facet in its parent (dim, nf)
+    phi: np.ndarray  # parent basis values at Y (nb, nf, nq): mapping-independent for H1
     element_dofs: np.ndarray  # (nb, nf)
     nodes: np.ndarray = None  # vertices of each parent (nv, nf)
     geo_n: np.ndarray = None  # the parent's geometric (vertex) basis values at Y (nv, nf, nq)
@@ -56,9 +56,9 @@ class FacetValues:
     """Facet quadrature data of one geometry (duck-types skfem's FacetBasis where used)."""
 
     ref: FacetReference
-    x: np.ndarray             # (dim, nf, nq) global coordinates
-    normals: np.ndarray       # (dim, nf, nq) outward unit normals
-    dx: np.ndarray            # (nf, nq) surface measure times weights
+    x: np.ndarray  # (dim, nf, nq) global coordinates
+    normals: np.ndarray  # (dim, nf, nq) outward unit normals
+    dx: np.ndarray  # (nf, nq) surface measure times weights
 
     def global_coordinates(self) -> np.ndarray:
         return self.x
@@ -118,10 +118,20 @@ def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetRef
     vel = mesh.elem()
     gn, gdn = zip(*(vel.lbasis(ys, k) for k in range(mesh.t.shape[0])))
     phi = np.stack([np.broadcast_to(elem.lbasis(ys, a)[0], ys.shape[1:]) for a in range(elem.doflocs.shape[0])])
-    return FacetReference(find=find, tind=tind, X=x_ref, W=w, Y=y, n_ref=n_ref, phi=phi[:, back],
-                          element_dofs=dofs(mesh, elem).element_dofs[:, tind], nodes=mesh.t[:, tind],
-                          geo_n=np.stack(gn)[:, back], geo_dn=np.stack(gdn)[:, :, back],
-                          area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None])
+    return FacetReference(
+        find=find,
+        tind=tind,
+        X=x_ref,
+        W=w,
+        Y=y,
+        n_ref=n_ref,
+        phi=phi[:, back],
+        element_dofs=dofs(mesh, elem).element_dofs[:, tind],
+        nodes=mesh.t[:, tind],
+        geo_n=np.stack(gn)[:, back],
+        geo_dn=np.stack(gdn)[:, :, back],
+        area_ratio=area / np.linalg.norm(n_ref, axis=0)[:, None],
+    )
 
 
 def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.ndarray):
@@ -137,13 +147,13 @@ def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.
     """
     from skfem import ElementQuad1, ElementTriP1
 
-    nodes_f = mesh.facets[:, find]                                   # (nvf, nf)
-    par = mesh.t[:, tind]                                            # (nv, nf)
+    nodes_f = mesh.facets[:, find]  # (nvf, nf)
+    par = mesh.t[:, tind]  # (nv, nf)
     loc = np.argmax(par[None, :, :] == nodes_f[:, None, :], axis=1)  # (nvf, nf) local vertex
-    xi = mesh.elem().doflocs[loc]                                    # (nvf, nf, dim)
+    xi = mesh.elem().doflocs[loc]  # (nvf, nf, dim)
     bel = ElementQuad1() if nodes_f.shape[0] == 4 else ElementTriP1()
     n, dn = zip(*(bel.lbasis(x_ref, k) for k in range(nodes_f.shape[0])))
-    n, dn = np.stack(n), np.stack(dn)                                # (nvf, nq), (nvf, 2, nq)
+    n, dn = np.stack(n), np.stack(dn)  # (nvf, nq), (nvf, 2, nq)
     y = np.einsum("kfd,kq->dfq", xi, n)
     ds = np.einsum("kfd,kq->dfq", xi, dn[:, 0])
     dt = np.einsum("kfd,kq->dfq", xi, dn[:, 1])
@@ -157,10 +167,20 @@ def subset(ref: FacetReference, keep: np.ndarray) -> FacetReference:
     indexed, the quadrature shared. A few facets of a cached reference (``fem.analysis.load_vector``:
     the carrying facets under a contact patch) without building a reference of their own."""
     k = np.asarray(keep)
-    return FacetReference(find=ref.find[k], tind=ref.tind[k], X=ref.X, W=ref.W, Y=ref.Y[:, k],
-                          n_ref=ref.n_ref[:, k], phi=ref.phi[:, k], element_dofs=ref.element_dofs[:, k],
-                          nodes=ref.nodes[:, k], geo_n=ref.geo_n[:, k], geo_dn=ref.geo_dn[:, :, k],
-                          area_ratio=ref.area_ratio[k])
+    return FacetReference(
+        find=ref.find[k],
+        tind=ref.tind[k],
+        X=ref.X,
+        W=ref.W,
+        Y=ref.Y[:, k],
+        n_ref=ref.n_ref[:, k],
+        phi=ref.phi[:, k],
+        element_dofs=ref.element_dofs[:, k],
+        nodes=ref.nodes[:, k],
+        geo_n=ref.geo_n[:, k],
+        geo_dn=ref.geo_dn[:, :, k],
+        area_ratio=ref.area_ratio[k],
+    )
 
 
 def facet_points(mesh, ref: FacetReference) -> np.ndarray:
@@ -179,10 +199,10 @@ def facet_values(mesh, elem, facets, intorder: int) -> FacetValues:
 
 def geometry_values(mesh, ref: FacetReference) -> FacetValues:
     """The :class:`FacetValues` of the facets of ``ref`` (e.g. a :func:`subset`) on ``mesh``'s geometry."""
-    xe = mesh.p[:, ref.nodes]                                 # (dim, nv, nf)
+    xe = mesh.p[:, ref.nodes]  # (dim, nv, nf)
     x = np.einsum("ikf,kfq->ifq", xe, ref.geo_n)
-    _, det, inv = gathered_jacobians(xe, ref.geo_dn)          # the parent's map at the facet points
-    n = np.einsum("ijkl,ik->jkl", inv, ref.n_ref)             # inverse-transpose of DF on n_ref
+    _, det, inv = gathered_jacobians(xe, ref.geo_dn)  # the parent's map at the facet points
+    n = np.einsum("ijkl,ik->jkl", inv, ref.n_ref)  # inverse-transpose of DF on n_ref
     norm = np.linalg.norm(n, axis=0)
     # Nanson: da = |det J| |J^-T N_ref| dA_ref; the face-to-facet reference ratio is the topology's
     dx = np.abs(det) * norm * ref.area_ratio * ref.W[None, :]
@@ -200,7 +220,7 @@ def facet_areas(mesh, facets, intorder: int = 2) -> np.ndarray:
     if x.shape[1] == 3:
         return 0.5 * np.linalg.norm(np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0], axis=0), axis=0)
     _, w, dn = _quad_rule_gradients(mesh.brefdom, intorder)
-    d = np.einsum("ikf,ksq->isfq", x, dn)              # (dim, 2, nf, nq) dx/ds, dx/dt
+    d = np.einsum("ikf,ksq->isfq", x, dn)  # (dim, 2, nf, nq) dx/ds, dx/dt
     return np.linalg.norm(np.cross(d[:, 0], d[:, 1], axis=0), axis=0) @ w
 
 

@@ -30,10 +30,10 @@ from .material import Material
 from .meshlike import FlightMeshLike, underside_z
 
 # Abaqus reference coordinates (unit cube / unit tetrahedron) of the nodes, in order.
-_C3D20_CORNERS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
-                           [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
-_C3D20_EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
-                (0, 4), (1, 5), (2, 6), (3, 7)]
+_C3D20_CORNERS = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float
+)
+_C3D20_EDGES = [(0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
 _C3D10_CORNERS = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
 _C3D10_EDGES = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]
 
@@ -85,8 +85,15 @@ def connectivity(basis, hexes: bool) -> np.ndarray:
     return np.where((vol > 0)[:, None], c1, c2)
 
 
-def write_inp(path: str | Path, flight_mesh: FlightMeshLike, material: Material, loads: Loads,
-              element: str = "HexS2", ends: str = "open", print_displacements: bool = False) -> dict:
+def write_inp(
+    path: str | Path,
+    flight_mesh: FlightMeshLike,
+    material: Material,
+    loads: Loads,
+    element: str = "HexS2",
+    ends: str = "open",
+    print_displacements: bool = False,
+) -> dict:
     """Write the deck; return counts and the total load (N) for checking.
 
     ``print_displacements``: also request ``*NODE PRINT, NSET=NALL`` / ``U``, so CalculiX
@@ -94,6 +101,7 @@ def write_inp(path: str | Path, flight_mesh: FlightMeshLike, material: Material,
     of the quadratic basis: the mesh vertices first, in mesh order).
     """
     from .analysis import ENDS, load_vector
+
     spec = element_spec(element)
     if ends not in ENDS:
         raise FemError(f"fem.ends = {ends!r}: allowed one of " + ", ".join(repr(e) for e in ENDS))
@@ -119,16 +127,24 @@ def write_inp(path: str | Path, flight_mesh: FlightMeshLike, material: Material,
         shaft = np.flatnonzero(clamped)
         eqs = list(zip(start[~both], slaves[~both]))
         rot = rotation_z(ext)
-    lines = ["*HEADING", f"flightlife fem export: {spec.name} model as {quad.inp_type}, ends {ends}, SI units",
-             "*NODE, NSET=NALL"]
+    lines = [
+        "*HEADING",
+        f"flightlife fem export: {spec.name} model as {quad.inp_type}, ends {ends}, SI units",
+        "*NODE, NSET=NALL",
+    ]
     lines += [f"{i + 1}, {x[0, i]:.12e}, {x[1, i]:.12e}, {x[2, i]:.12e}" for i in range(basis.N)]
     lines += _element_lines(quad.inp_type, conn)
-    lines += ["*MATERIAL, NAME=STEEL", "*ELASTIC",
-              f"{material.youngs_modulus_pa:.6e}, {material.poisson_ratio:.6f}",
-              "*DENSITY", f"{material.density_kg_per_m3:.6e}",
-              "*SOLID SECTION, ELSET=FLIGHT, MATERIAL=STEEL", "*NSET, NSET=SHAFT"]
+    lines += [
+        "*MATERIAL, NAME=STEEL",
+        "*ELASTIC",
+        f"{material.youngs_modulus_pa:.6e}, {material.poisson_ratio:.6f}",
+        "*DENSITY",
+        f"{material.density_kg_per_m3:.6e}",
+        "*SOLID SECTION, ELSET=FLIGHT, MATERIAL=STEEL",
+        "*NSET, NSET=SHAFT",
+    ]
     ids = [str(i + 1) for i in shaft]
-    lines += [", ".join(ids[i:i + 16]) for i in range(0, len(ids), 16)]
+    lines += [", ".join(ids[i : i + 16]) for i in range(0, len(ids), 16)]
     lines += ["*BOUNDARY", "SHAFT, 1, 3, 0.0"]
     lines += _equation_lines(eqs, rot if eqs else None)
     lines += ["*STEP", "*STATIC", "*CLOAD"]
@@ -140,8 +156,14 @@ def write_inp(path: str | Path, flight_mesh: FlightMeshLike, material: Material,
         lines += ["*NODE PRINT, NSET=NALL", "U"]
     lines += ["*END STEP", ""]
     Path(path).write_text("\n".join(lines), encoding="ascii")
-    return {"nodes": int(basis.N), "elements": int(conn.shape[0]), "element_type": quad.inp_type,
-            "total_load_n": ff.sum(axis=0), "equations": 3 * len(eqs), "clamped_nodes": int(shaft.size)}
+    return {
+        "nodes": int(basis.N),
+        "elements": int(conn.shape[0]),
+        "element_type": quad.inp_type,
+        "total_load_n": ff.sum(axis=0),
+        "equations": 3 * len(eqs),
+        "clamped_nodes": int(shaft.size),
+    }
 
 
 def _element_lines(inp_type: str, conn: np.ndarray) -> list[str]:
@@ -150,7 +172,7 @@ def _element_lines(inp_type: str, conn: np.ndarray) -> list[str]:
     per_line = 15
     for e in range(conn.shape[0]):
         ids = [str(e + 1)] + [str(v) for v in conn[e]]
-        first, rest = ids[:per_line + 1], ids[per_line + 1:]
+        first, rest = ids[: per_line + 1], ids[per_line + 1 :]
         lines.append(", ".join(first) + ("," if rest else ""))
         if rest:
             lines.append(", ".join(rest))
@@ -164,8 +186,7 @@ def _equation_lines(eqs: list, rot) -> list[str]:
     lines = ["*EQUATION"]
     for m_, s_ in eqs:
         for i in range(3):
-            terms = [(s_ + 1, i + 1, 1.0)] + [(m_ + 1, j + 1, -rot[i, j]) for j in range(3)
-                                              if abs(rot[i, j]) > 1e-15]
+            terms = [(s_ + 1, i + 1, 1.0)] + [(m_ + 1, j + 1, -rot[i, j]) for j in range(3) if abs(rot[i, j]) > 1e-15]
             lines.append(str(len(terms)))
             lines.append(", ".join(f"{n}, {d}, {ccx_real(c)}" for n, d, c in terms))
     return lines

@@ -65,7 +65,7 @@ class PatchLoad:
     inner_radius_m: float
     outer_radius_m: float
     torque_nm: float
-    friction: float = 0.0   # tangential / normal traction (mu_p of the flight)
+    friction: float = 0.0  # tangential / normal traction (mu_p of the flight)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.half_angle_rad) and 0.0 < self.half_angle_rad < math.pi):
@@ -98,17 +98,20 @@ class Loads:
 
     def __post_init__(self) -> None:
         if self.edge_line_load_n_per_m is not None and not (
-                math.isfinite(self.edge_line_load_n_per_m) and abs(self.edge_line_load_n_per_m) <= 1e9):
+            math.isfinite(self.edge_line_load_n_per_m) and abs(self.edge_line_load_n_per_m) <= 1e9
+        ):
             raise out_of_range("loads.edge_line_load_n_per_m", self.edge_line_load_n_per_m, "[-1e9, 1e9]")
         if not (math.isfinite(self.load_factor) and 0.0 < self.load_factor <= 100.0):
             raise out_of_range("loads.load_factor", self.load_factor, "(0, 100]")
         if self.uniform_pressure_pa is not None and not (
-                math.isfinite(self.uniform_pressure_pa) and abs(self.uniform_pressure_pa) <= 1e9):
+            math.isfinite(self.uniform_pressure_pa) and abs(self.uniform_pressure_pa) <= 1e9
+        ):
             raise out_of_range("loads.uniform_pressure_pa", self.uniform_pressure_pa, "[-1e9, 1e9]")
         if not (math.isfinite(self.gravity_m_per_s2) and 0.0 <= self.gravity_m_per_s2 <= 100.0):
             raise out_of_range("loads.gravity_m_per_s2", self.gravity_m_per_s2, "[0, 100]")
         if not (math.isfinite(self.angular_speed_rad_per_s) and abs(self.angular_speed_rad_per_s) <= 1e3):
             raise out_of_range("loads.angular_speed_rad_per_s", self.angular_speed_rad_per_s, "[-1000, 1000]")
+
 
 def face_traction_vectors(x: np.ndarray, n_out: np.ndarray, loads: Loads, geometry: HelicoidGeometry) -> np.ndarray:
     """Traction vectors (3, ...) at points ``x`` (3, ...) of the carrying face, outward normal ``n_out``."""
@@ -161,15 +164,18 @@ def patch_facets(x: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry) ->
     return (patch_weight(x, patch, geometry) > 0.0).any(axis=1)
 
 
-def patch_traction(x: np.ndarray, n_out: np.ndarray, dx: np.ndarray, patch: PatchLoad,
-                   geometry: HelicoidGeometry) -> np.ndarray:
+def patch_traction(
+    x: np.ndarray, n_out: np.ndarray, dx: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry
+) -> np.ndarray:
     """Traction vectors (3, ...) of the contact patch (see :class:`PatchLoad`) at face points x."""
     unit = patch_weight(x, patch, geometry) * (-n_out + patch.friction * helix_tangent(x, geometry))
     m = resisting_moment(x, unit, dx, geometry)
     if not m > 0.0:
-        raise out_of_range("patch", f"{patch.inner_radius_m:g}-{patch.outer_radius_m:g} m at "
-                           f"{patch.centre_angle_rad:g} rad", "a patch on the meshed carrying face "
-                           "that resists the rotation (no face quadrature point inside it)")
+        raise out_of_range(
+            "patch",
+            f"{patch.inner_radius_m:g}-{patch.outer_radius_m:g} m at {patch.centre_angle_rad:g} rad",
+            "a patch on the meshed carrying face that resists the rotation (no face quadrature point inside it)",
+        )
     return (patch.torque_nm / m) * unit
 
 
@@ -183,8 +189,9 @@ def facet_load(fbasis, loads: Loads, geometry: HelicoidGeometry) -> tuple[np.nda
     return _consistent(fbasis, tr)
 
 
-def edge_traction(x: np.ndarray, dx: np.ndarray, line_load_n_per_m: float, extent_rad: float,
-                  geometry: HelicoidGeometry) -> np.ndarray:
+def edge_traction(
+    x: np.ndarray, dx: np.ndarray, line_load_n_per_m: float, extent_rad: float, geometry: HelicoidGeometry
+) -> np.ndarray:
     """Traction (3, ...) on the outer face equivalent to the edge line load (module doc).
 
     The face's axial height t comes from the face itself: a helically uniform flight's
@@ -219,15 +226,15 @@ def body_load(basis, loads: Loads, density_kg_per_m3: float) -> np.ndarray | Non
     if om2 == 0.0 and g == 0.0:
         return None
     x = np.asarray(basis.global_coordinates())  # (3, nel, nq)
-    b = density_kg_per_m3 * loads.load_factor * np.stack(
-        [om2 * x[0], om2 * x[1], np.full_like(x[2], -g)])
+    b = density_kg_per_m3 * loads.load_factor * np.stack([om2 * x[0], om2 * x[1], np.full_like(x[2], -g)])
     phi = np.stack([np.asarray(basis.basis[a][0]) for a in range(basis.Nbfun)])
     fe = np.einsum("aeq,ieq,eq->eai", phi, b, basis.dx)
     return fe.reshape(fe.shape[0], -1)
 
 
-def resisting_torque_per_turn_nm(traction: Traction, inner_radius_m: float, outer_radius_m: float,
-                                 pitch_m: float, points: int = 64) -> float:
+def resisting_torque_per_turn_nm(
+    traction: Traction, inner_radius_m: float, outer_radius_m: float, pitch_m: float, points: int = 64
+) -> float:
     """Axial torque the carrying-face traction of one full turn exerts against the rotation.
 
     On the face z = s c theta + t (c = H / 2 pi) the normal pressure contributes
@@ -243,14 +250,23 @@ def resisting_torque_per_turn_nm(traction: Traction, inner_radius_m: float, oute
     return float(2.0 * math.pi * 0.5 * (outer_radius_m - inner_radius_m) * np.dot(w, integrand))
 
 
-def drive_torque_factor(drive_torque_nm: float, length_m: float, traction: Traction,
-                        inner_radius_m: float, outer_radius_m: float, pitch_m: float) -> float:
+def drive_torque_factor(
+    drive_torque_nm: float,
+    length_m: float,
+    traction: Traction,
+    inner_radius_m: float,
+    outer_radius_m: float,
+    pitch_m: float,
+) -> float:
     """Design load factor from the drive torque: the screw of length L has L / H turns, and
     the design case lets each turn resist T_drive H / L with the operating traction's shape:
     factor = T_drive H / (L T_turn). Conservative when the drive torque also covers losses
     elsewhere (bearings, the intake), which a rated motor torque does."""
     t_turn = resisting_torque_per_turn_nm(traction, inner_radius_m, outer_radius_m, pitch_m)
     if not t_turn > 0.0:
-        raise out_of_range("loads.drive_torque_nm", drive_torque_nm,
-                           "only with an operating traction that resists the rotation (torque per turn > 0)")
+        raise out_of_range(
+            "loads.drive_torque_nm",
+            drive_torque_nm,
+            "only with an operating traction that resists the rotation (torque per turn > 0)",
+        )
     return drive_torque_nm * pitch_m / (length_m * t_turn)

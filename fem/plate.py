@@ -38,12 +38,12 @@ SHEAR_FACTOR = 5.0 / 6.0
 class PlateResult:
     """Closed-form annular plate result (SI); ``k``, ``k1`` are Timoshenko's coefficients."""
 
-    tip_deflection_m: float            # shear-corrected (Mindlin), the model's answer
+    tip_deflection_m: float  # shear-corrected (Mindlin), the model's answer
     tip_deflection_kirchhoff_m: float
-    root_stress_pa: float              # 6 |M_r(b)| / h^2 (the same for both theories)
+    root_stress_pa: float  # 6 |M_r(b)| / h^2 (the same for both theories)
     k: float
     k1: float
-    thickness_ratio: float             # h / (a - b)
+    thickness_ratio: float  # h / (a - b)
 
 
 def _kirchhoff_constants(a_over_b: float, nu: float, load: str = "pressure") -> tuple[float, float, float, float]:
@@ -110,8 +110,13 @@ def _check_plate(b: float, a: float, h: float, material: Material) -> tuple[floa
     return material.youngs_modulus_pa, material.poisson_ratio
 
 
-def annular_plate_edge_load(inner_radius_m: float, outer_radius_m: float, thickness_m: float,
-                            line_load_n_per_m: float, material: Material = Material()) -> PlateResult:
+def annular_plate_edge_load(
+    inner_radius_m: float,
+    outer_radius_m: float,
+    thickness_m: float,
+    line_load_n_per_m: float,
+    material: Material = Material(),
+) -> PlateResult:
     """Tip deflection and root stress of the clamped-free annular plate under a line load V
     (N per m of the outer edge), Kirchhoff, plus the shear deflection of the Mindlin plate:
     Q_r = a V / r, so w_s(a) = a V ln(a / b) / (kappa G h)."""
@@ -121,12 +126,23 @@ def annular_plate_edge_load(inner_radius_m: float, outer_radius_m: float, thickn
     p = 2.0 * math.pi * a * v
     w_k = k1 * p * a**2 / (e * h**3)
     w_s = a * v * math.log(a / b) / (SHEAR_FACTOR * material.shear_modulus_pa * h)
-    return PlateResult(tip_deflection_m=w_k + w_s, tip_deflection_kirchhoff_m=w_k,
-                       root_stress_pa=k * p / h**2, k=k, k1=k1, thickness_ratio=h / (a - b))
+    return PlateResult(
+        tip_deflection_m=w_k + w_s,
+        tip_deflection_kirchhoff_m=w_k,
+        root_stress_pa=k * p / h**2,
+        k=k,
+        k1=k1,
+        thickness_ratio=h / (a - b),
+    )
 
 
-def annular_plate(inner_radius_m: float, outer_radius_m: float, thickness_m: float,
-                  pressure_pa: float, material: Material = Material()) -> PlateResult:
+def annular_plate(
+    inner_radius_m: float,
+    outer_radius_m: float,
+    thickness_m: float,
+    pressure_pa: float,
+    material: Material = Material(),
+) -> PlateResult:
     """Tip deflection and root stress of the clamped-free annular plate under uniform q."""
     b, a, h, q = inner_radius_m, outer_radius_m, thickness_m, pressure_pa
     e, nu = _check_plate(b, a, h, material)
@@ -134,20 +150,28 @@ def annular_plate(inner_radius_m: float, outer_radius_m: float, thickness_m: flo
     w_k = k1 * q * a**4 / (e * h**3)
     g = material.shear_modulus_pa
     w_s = q * (a**2 * math.log(a / b) - 0.5 * (a**2 - b**2)) / (2.0 * SHEAR_FACTOR * g * h)
-    return PlateResult(tip_deflection_m=w_k + w_s, tip_deflection_kirchhoff_m=w_k,
-                       root_stress_pa=k * q * a**2 / h**2, k=k, k1=k1,
-                       thickness_ratio=h / (a - b))
+    return PlateResult(
+        tip_deflection_m=w_k + w_s,
+        tip_deflection_kirchhoff_m=w_k,
+        root_stress_pa=k * q * a**2 / h**2,
+        k=k,
+        k1=k1,
+        thickness_ratio=h / (a - b),
+    )
 
 
-def plate_validity_warnings(pitch_m: float, inner_radius_m: float, outer_radius_m: float,
-                            thickness_m: float, ends: str = "periodic") -> list[str]:
+def plate_validity_warnings(
+    pitch_m: float, inner_radius_m: float, outer_radius_m: float, thickness_m: float, ends: str = "periodic"
+) -> list[str]:
     """Why the flat closed annulus may misrepresent this flight (empty list: within validity)."""
     out = []
     if pitch_m > 0.0:
         tan_a = pitch_m / (2.0 * math.pi * outer_radius_m)
-        out.append(f"plate model ignores the pitch: helix angle {math.degrees(math.atan(tan_a)):.1f} deg at "
-                   f"r_a (valid for pitch 0); a cut helicoid of H = 0.15 m deflected +78 % and had +91 % "
-                   f"root stress over the closed annulus; use --model sector")
+        out.append(
+            f"plate model ignores the pitch: helix angle {math.degrees(math.atan(tan_a)):.1f} deg at "
+            f"r_a (valid for pitch 0); a cut helicoid of H = 0.15 m deflected +78 % and had +91 % "
+            f"root stress over the closed annulus; use --model sector"
+        )
     if thickness_m / (outer_radius_m - inner_radius_m) > 0.2:
         out.append("plate model: thickness above 0.2 of the flight width, plate theory is rough")
     return out

@@ -45,33 +45,33 @@ _WZ = 0.5 * _GW
 class ColumnStress:
     """Linearised stress of every element column (arrays over the columns)."""
 
-    radius_m: np.ndarray          # radius of the line
-    angle_rad: np.ndarray         # its polar angle (atan2, not unwrapped)
-    z_mid_m: np.ndarray           # axial middle of the line
-    thickness_m: np.ndarray       # axial height t of the line
-    membrane_pa: np.ndarray       # von Mises of the membrane tensor
-    stress_pa: np.ndarray         # max von Mises of membrane +- bending: the linearised stress
-    column: np.ndarray            # (2, n): structured (i, j) of the column's elements
-    elements: np.ndarray          # (n_layers, n) element index per layer
+    radius_m: np.ndarray  # radius of the line
+    angle_rad: np.ndarray  # its polar angle (atan2, not unwrapped)
+    z_mid_m: np.ndarray  # axial middle of the line
+    thickness_m: np.ndarray  # axial height t of the line
+    membrane_pa: np.ndarray  # von Mises of the membrane tensor
+    stress_pa: np.ndarray  # max von Mises of membrane +- bending: the linearised stress
+    column: np.ndarray  # (2, n): structured (i, j) of the column's elements
+    elements: np.ndarray  # (n_layers, n) element index per layer
 
 
 def _columns(flight_mesh):
     """(elements (layers, ncol), (i, j) (2, ncol)) of the structured hex mesh, layers bottom up."""
     mesh = flight_mesh.mesh
     if not isinstance(mesh, MeshHex):
-        raise FemError("mesh.kind = 'tet': allowed 'hex' for the through-thickness linearisation "
-                       "(structured element columns)")
+        raise FemError(
+            "mesh.kind = 'tet': allowed 'hex' for the through-thickness linearisation (structured element columns)"
+        )
     ijk = flight_mesh.node_index[:, mesh.t].min(axis=1)  # (3, nel) lowest corner of each element
     layers = int(ijk[2].max()) + 1
-    order = np.lexsort((ijk[2], ijk[0], ijk[1]))          # by column (j, i), then layer
+    order = np.lexsort((ijk[2], ijk[0], ijk[1]))  # by column (j, i), then layer
     if order.size % layers:
         raise FemError("mesh: element columns of unequal height; allowed structured flight meshes")
-    el = order.reshape(-1, layers).T                       # (layers, ncol)
+    el = order.reshape(-1, layers).T  # (layers, ncol)
     return el, ijk[:2, el[0]]
 
 
-def linearised_columns(flight_mesh, result, material: Material, element: str = "HexS2",
-                       select=None) -> ColumnStress:
+def linearised_columns(flight_mesh, result, material: Material, element: str = "HexS2", select=None) -> ColumnStress:
     """The linearised stress on the centre lines of the element columns of ``flight_mesh``.
 
     ``select``: optional boolean function of (radius_m, angle_rad, z_mid_m) arrays of the
@@ -79,13 +79,17 @@ def linearised_columns(flight_mesh, result, material: Material, element: str = "
     el, ij = _columns(flight_mesh)
     p, t = flight_mesh.mesh.p, flight_mesh.mesh.t
     cen = 0.5 * (p[:, t[:, el[0]]].mean(axis=1) + p[:, t[:, el[-1]]].mean(axis=1))
-    keep = (np.ones(el.shape[1], dtype=bool) if select is None
-            else np.asarray(select(np.hypot(cen[0], cen[1]), np.arctan2(cen[1], cen[0]), cen[2]), bool))
+    keep = (
+        np.ones(el.shape[1], dtype=bool)
+        if select is None
+        else np.asarray(select(np.hypot(cen[0], cen[1]), np.arctan2(cen[1], cen[0]), cen[2]), bool)
+    )
     return _linearise(flight_mesh, result, material, element, el[:, keep], ij[:, keep], (0.5, 0.5))
 
 
-def linearised_at(flight_mesh, result, material: Material, radius_m: float, angle_rad: float,
-                  element: str = "HexS2") -> ColumnStress:
+def linearised_at(
+    flight_mesh, result, material: Material, radius_m: float, angle_rad: float, element: str = "HexS2"
+) -> ColumnStress:
     """The linearised stress on the axial line through (radius_m, angle_rad) of the flight:
     ``angle_rad`` unwrapped along the helicoid from the mesh's start (a structured mesh's
     circumferential node angles ``mesh.grid.thetas``); the line's element column is found
@@ -98,8 +102,9 @@ def linearised_at(flight_mesh, result, material: Material, radius_m: float, angl
     j = int(np.clip(np.searchsorted(th, angle_rad) - 1, 0, th.size - 2))
     col = np.flatnonzero((ij[0] == i) & (ij[1] == j))
     if col.size != 1:
-        raise FemError(f"linearised_at: radius_m = {radius_m:g}, angle_rad = {angle_rad:g}: allowed a point "
-                       f"of the meshed flight")
+        raise FemError(
+            f"linearised_at: radius_m = {radius_m:g}, angle_rad = {angle_rad:g}: allowed a point of the meshed flight"
+        )
     el = el[:, col]
     target = np.array([radius_m * math.cos(angle_rad), radius_m * math.sin(angle_rad)])
     xi = _plan_inverse(flight_mesh.mesh, int(el[0, 0]), target)
@@ -116,22 +121,24 @@ def _plan_inverse(mesh, e: int, target: np.ndarray) -> tuple[float, float]:
     y = np.array([0.5, 0.5])
     for _ in range(30):
         pt = np.array([[y[0]], [y[1]], [0.0]])
-        basis = [el1.lbasis(pt, a) for a in range(8)]                         # once per vertex function
-        phi = np.array([v[0][0] for v in basis])                               # (8,)
-        dphi = np.array([d[:2, 0] for _, d in basis])                          # (8, 2)
+        basis = [el1.lbasis(pt, a) for a in range(8)]  # once per vertex function
+        phi = np.array([v[0][0] for v in basis])  # (8,)
+        dphi = np.array([d[:2, 0] for _, d in basis])  # (8, 2)
         r = xy @ phi - target
         step = np.linalg.solve(xy @ dphi, r)
         y = y - step
         if np.abs(step).max() < 1e-13:
             break
     if not (np.all(y > -1e-9) and np.all(y < 1 + 1e-9)):
-        raise FemError(f"linearised_at: point {target.tolist()} outside its element column; allowed a point of "
-                       "the meshed flight")
+        raise FemError(
+            f"linearised_at: point {target.tolist()} outside its element column; allowed a point of the meshed flight"
+        )
     return float(y[0]), float(y[1])
 
 
-def _linearise(flight_mesh, result, material: Material, element: str, el: np.ndarray, ij: np.ndarray,
-               xi_eta) -> ColumnStress:
+def _linearise(
+    flight_mesh, result, material: Material, element: str, el: np.ndarray, ij: np.ndarray, xi_eta
+) -> ColumnStress:
     """The linearisation (module doc) on the axial lines at reference (xi, eta) of columns ``el``."""
     if result.dof_displacement_m is None:
         raise FemError("result.dof_displacement_m = None: allowed a StressResult of fem.solve")
@@ -151,24 +158,34 @@ def _linearise(flight_mesh, result, material: Material, element: str, el: np.nda
     x = np.einsum("ike,kq->ieq", mesh.p[:, mesh.t[:, cells]], ref.geo_n)  # (3, n_l n_c, nq)
     grads = physical_gradients(mesh.p, mesh.t[:, cells], ref)[0].transpose(2, 3, 0, 1)
     uu = result.dof_displacement_m.reshape(-1, 3)
-    sig = cauchy_stress(displacement_gradient(grads, uu[num.element_dofs[:, cells].T]),
-                        material.lame_lambda_pa, material.shear_modulus_pa)  # (n_l n_c, nq, 3, 3)
+    sig = cauchy_stress(
+        displacement_gradient(grads, uu[num.element_dofs[:, cells].T]),
+        material.lame_lambda_pa,
+        material.shear_modulus_pa,
+    )  # (n_l n_c, nq, 3, 3)
     z = x[2].reshape(n_l, n_c, -1)
     z_bot, z_top = _layer_ends(mesh, el, xi_eta)
-    t = z_top[-1] - z_bot[0]                                # (n_c,)
-    dz = (z_top - z_bot)[:, :, None] * _WZ[None, None, :]   # (n_l, n_c, nq); z is linear along the line
+    t = z_top[-1] - z_bot[0]  # (n_c,)
+    dz = (z_top - z_bot)[:, :, None] * _WZ[None, None, :]  # (n_l, n_c, nq); z is linear along the line
     zeta = z - z_bot[0][None, :, None] - 0.5 * t[None, :, None]
     x0 = x.reshape(3, n_l, n_c, -1)[:, 0, :, 0]
-    q = _local_frame(x0, flight_mesh.geometry)              # (n_c, 3, 3) rows e_r, e_s, n
+    q = _local_frame(x0, flight_mesh.geometry)  # (n_c, 3, 3) rows e_r, e_s, n
     loc = np.einsum("cai,lcqij,cbj->lcqab", q, sig.reshape(n_l, n_c, -1, 3, 3), q)
     s_m = np.einsum("lcqab,lcq->cab", loc, dz) / t[:, None, None]
     s_b = 6.0 * np.einsum("lcqab,lcq->cab", loc, dz * zeta) / (t * t)[:, None, None]
     s_b[:, 2, :] = 0.0  # bending of the in-plane components only
     s_b[:, :, 2] = 0.0
     eq = np.maximum(von_mises(s_m + s_b), von_mises(s_m - s_b))
-    return ColumnStress(radius_m=np.hypot(x0[0], x0[1]), angle_rad=np.arctan2(x0[1], x0[0]),
-                        z_mid_m=0.5 * (z_bot[0] + z_top[-1]), thickness_m=t, membrane_pa=von_mises(s_m),
-                        stress_pa=eq, column=ij, elements=el)
+    return ColumnStress(
+        radius_m=np.hypot(x0[0], x0[1]),
+        angle_rad=np.arctan2(x0[1], x0[0]),
+        z_mid_m=0.5 * (z_bot[0] + z_top[-1]),
+        thickness_m=t,
+        membrane_pa=von_mises(s_m),
+        stress_pa=eq,
+        column=ij,
+        elements=el,
+    )
 
 
 def _layer_ends(mesh, el, xi_eta=(0.5, 0.5)):

@@ -42,9 +42,9 @@ class ShaftForces:
     """The nodal forces K_e u_e - f_e of the elements at the shaft, one row per (element, local DOF on
     the shaft): summed, they are the clamp reactions K u - f (only these elements reach the shaft)."""
 
-    forces: np.ndarray         # (m, 3)
-    points: np.ndarray         # (3, m) the DOF's location
-    element: np.ndarray        # (m,) its position in ``Topology.shaft_elements``
+    forces: np.ndarray  # (m, 3)
+    points: np.ndarray  # (3, m) the DOF's location
+    element: np.ndarray  # (m,) its position in ``Topology.shaft_elements``
 
 
 def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face, fb) -> ShaftForces:
@@ -53,8 +53,9 @@ def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face,
     open model's K is never assembled: ``fem.blocks.UpperScatter``)."""
     se = topo.shaft_elements
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
-    qe = component_element_forces(shaft_gradients(basis, se), basis.dx[se],
-                                  u.reshape(-1, 3)[basis.element_dofs[:, se].T], lam, mu)
+    qe = component_element_forces(
+        shaft_gradients(basis, se), basis.dx[se], u.reshape(-1, 3)[basis.element_dofs[:, se].T], lam, mu
+    )
     pos = _shaft_position(topo, basis.dx.shape[0])
     if fe_body is not None:
         qe -= fe_body[se]
@@ -94,7 +95,7 @@ def component_element_forces(g: np.ndarray, dx: np.ndarray, u_local: np.ndarray,
     H[e, i, (j, q)] = u_e^T g_e, then q_e = g_e S_e with S[e, (j, q), i] = w_q sigma_ij."""
     nel, nb, m = g.shape
     h = np.matmul(u_local.transpose(0, 2, 1), g).reshape(nel, 3, 3, -1).transpose(0, 3, 1, 2)  # [e, q, i, j]
-    sig = cauchy_stress(h, lam, mu)                                              # symmetric in i, j
+    sig = cauchy_stress(h, lam, mu)  # symmetric in i, j
     sw = (sig * dx[:, :, None, None]).transpose(0, 3, 1, 2).reshape(nel, m, 3)  # [e, (j, q), i]
     return np.matmul(g, sw).reshape(nel, -1)
 
@@ -120,7 +121,7 @@ def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
     ref = getattr(basis, "ref", None)
     if ref is None or not hasattr(basis, "p"):
         return basis.doflocs[:, basis.element_dofs[local, elements]]
-    xe = basis.p[:, basis.t[:, elements]]                       # (dim, nv, m)
+    xe = basis.p[:, basis.t[:, elements]]  # (dim, nv, m)
     return np.einsum("ikm,km->im", xe, ref.geo_at_dofs[:, local])
 
 
@@ -169,8 +170,7 @@ def weld_stations(flight_mesh: FlightMeshLike, topo: Topology, t_root: float):
     fac_area = facet_areas(mesh, topo.shaft_facets)
     fac_el = mesh.f2t[0, topo.shaft_facets]
     cen = mesh.p[:, mesh.t[:, se]].mean(axis=1)
-    bins = np.clip((_angles(cen, flight_mesh.start_rad, g, 0.5 * t_root) / extent * n_bins).astype(int),
-                   0, n_bins - 1)
+    bins = np.clip((_angles(cen, flight_mesh.start_rad, g, 0.5 * t_root) / extent * n_bins).astype(int), 0, n_bins - 1)
     if n_bins > 1:
         bins = _merge_partial(flight_mesh, topo, bins, t_root)
     used, station = np.unique(bins, return_inverse=True)
@@ -184,15 +184,16 @@ def _merge_partial(flight_mesh: FlightMeshLike, topo: Topology, bins: np.ndarray
     root section (a bin cut between the layers of a column, or holding no shaft facet) relabelled to the next non-empty bin
     (the last to the one before). A loop over bins, not elements: at most one pass per bin."""
     mesh, g = flight_mesh.mesh, flight_mesh.geometry
-    xf = mesh.p[:, mesh.facets[:, topo.shaft_facets]]                 # (3, nvf, nf)
+    xf = mesh.p[:, mesh.facets[:, topo.shaft_facets]]  # (3, nvf, nf)
     flat = xf.reshape(3, -1)
-    zeta = (flat[2] - underside_z(g, _angles(flat, flight_mesh.start_rad, g, 0.5 * t_root)
-                                  + flight_mesh.start_rad)).reshape(xf.shape[1:])
+    zeta = (
+        flat[2] - underside_z(g, _angles(flat, flight_mesh.start_rad, g, 0.5 * t_root) + flight_mesh.start_rad)
+    ).reshape(xf.shape[1:])
     elem = _shaft_position(topo, mesh.t.shape[1])[mesh.f2t[0, topo.shaft_facets]]
     bins = bins.copy()
     for _ in range(int(np.unique(bins).size)):
         used, label = np.unique(bins, return_inverse=True)
-        label = label[elem]                        # a bin with no shaft facet spans nothing
+        label = label[elem]  # a bin with no shaft facet spans nothing
         if used.size == 1:
             break
         lo = np.full(used.size, np.inf)
@@ -207,8 +208,9 @@ def _merge_partial(flight_mesh: FlightMeshLike, topo: Topology, bins: np.ndarray
     return bins
 
 
-def peaks(flight_mesh: FlightMeshLike, basis, topo: Topology, st: Stresses,
-          t_root: float) -> tuple[float, float, tuple]:
+def peaks(
+    flight_mesh: FlightMeshLike, basis, topo: Topology, st: Stresses, t_root: float
+) -> tuple[float, float, tuple]:
     """(the raw corner peak: the largest element-vertex von Mises at a vertex on the shaft;
     the largest quadrature-point von Mises at r - r_i >= 2 t_root, NaN if none; that peak for
     any region edge, :func:`peak_by_offset`)."""
@@ -220,8 +222,11 @@ def peaks(flight_mesh: FlightMeshLike, basis, topo: Topology, st: Stresses,
     xq = np.asarray(basis.global_coordinates())
     offset = np.hypot(xq[0], xq[1]) - flight_mesh.geometry.inner_radius_m
     away = offset >= 2.0 * t_root
-    return (corner, float(st.von_mises_qp[away].max()) if away.any() else float("nan"),
-            peak_by_offset(offset, st.von_mises_qp))
+    return (
+        corner,
+        float(st.von_mises_qp[away].max()) if away.any() else float("nan"),
+        peak_by_offset(offset, st.von_mises_qp),
+    )
 
 
 def peak_by_offset(offset_m: np.ndarray, value: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

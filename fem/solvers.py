@@ -102,10 +102,12 @@ def check_size(n_dofs: int, memory_bytes: float | None = None) -> None:
     mem = available_memory_bytes() if memory_bytes is None else memory_bytes
     limit = max_dofs(mem)
     if n_dofs > limit:
-        raise FemError(f"model dofs = {n_dofs}: allowed at most {limit} on this machine "
-                       f"({mem / 1e9:.1f} GB available, a direct solve needs about "
-                       f"{bytes_per_dof(n_dofs) / 1e3:.0f} kB per DOF at this size, measured); coarsen the mesh "
-                       "or use the sector model")
+        raise FemError(
+            f"model dofs = {n_dofs}: allowed at most {limit} on this machine "
+            f"({mem / 1e9:.1f} GB available, a direct solve needs about "
+            f"{bytes_per_dof(n_dofs) / 1e3:.0f} kB per DOF at this size, measured); coarsen the mesh "
+            "or use the sector model"
+        )
 
 
 _PARDISO = []
@@ -121,6 +123,7 @@ def _pardiso():
             if found:
                 os.environ["PYPARDISO_MKL_RT"] = found[0]
         import pypardiso
+
         _PARDISO.append(pypardiso.PyPardisoSolver(mtype=2))  # real symmetric positive definite
     return _PARDISO[0]
 
@@ -150,9 +153,11 @@ def _norm(x: np.ndarray) -> float:
 
 
 def _ill_conditioned(n: int, what: str) -> FemError:
-    return FemError(f"fem.solve residual = {what}: allowed <= {RESIDUAL_LIMIT:g} (relative, {n} DOFs); the system "
-                    f"is ill-conditioned (elements of extreme aspect ratio or a flight worn to a film): refine "
-                    f"radially, use fewer layers through the thickness or raise mesh.thickness_floor_m")
+    return FemError(
+        f"fem.solve residual = {what}: allowed <= {RESIDUAL_LIMIT:g} (relative, {n} DOFs); the system "
+        f"is ill-conditioned (elements of extreme aspect ratio or a flight worn to a film): refine "
+        f"radially, use fewer layers through the thickness or raise mesh.thickness_floor_m"
+    )
 
 
 def solve_spd(k: sp.spmatrix, f: np.ndarray, solver: str = "auto", upper: bool = False) -> tuple[np.ndarray, str]:
@@ -190,13 +195,19 @@ def _direct(k: sp.spmatrix, f: np.ndarray, name: str, upper: bool = False) -> np
         return np.asarray(u).ravel()
     if name == "cholmod":  # pragma: no cover - not installed here
         from sksparse.cholmod import cholesky
+
         return cholesky(sp.csc_matrix(k))(f)
     return spla.spsolve(sp.csc_matrix(k), f, permc_spec="MMD_AT_PLUS_A")
 
 
 def _blocked(k: sp.spmatrix) -> bool:
-    return (sp.issparse(k) and k.format == "bsr" and k.blocksize == (3, 3) and bool(k.has_sorted_indices)
-            and ctypes.sizeof(ctypes.c_void_p) == 8)
+    return (
+        sp.issparse(k)
+        and k.format == "bsr"
+        and k.blocksize == (3, 3)
+        and bool(k.has_sorted_indices)
+        and ctypes.sizeof(ctypes.c_void_p) == 8
+    )
 
 
 #: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual):
@@ -306,11 +317,24 @@ def _pardiso_call(lib, pt, phase: int, n: int, data, ia, ja, iparm, b, x) -> int
     f64 = ctypes.POINTER(ctypes.c_double)
     one = ctypes.c_int32(1)
     err = ctypes.c_int32(0)
-    lib.pardiso(pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), ctypes.byref(one), ctypes.byref(one),
-                ctypes.byref(ctypes.c_int32(2)), ctypes.byref(ctypes.c_int32(phase)), ctypes.byref(ctypes.c_int32(n)),
-                data.ctypes.data_as(f64), ia.ctypes.data_as(i32), ja.ctypes.data_as(i32),
-                np.zeros(0, dtype=np.int32).ctypes.data_as(i32), ctypes.byref(one), iparm.ctypes.data_as(i32),
-                ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64), x.ctypes.data_as(f64), ctypes.byref(err))
+    lib.pardiso(
+        pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
+        ctypes.byref(one),
+        ctypes.byref(one),
+        ctypes.byref(ctypes.c_int32(2)),
+        ctypes.byref(ctypes.c_int32(phase)),
+        ctypes.byref(ctypes.c_int32(n)),
+        data.ctypes.data_as(f64),
+        ia.ctypes.data_as(i32),
+        ja.ctypes.data_as(i32),
+        np.zeros(0, dtype=np.int32).ctypes.data_as(i32),
+        ctypes.byref(one),
+        iparm.ctypes.data_as(i32),
+        ctypes.byref(ctypes.c_int32(0)),
+        b.ctypes.data_as(f64),
+        x.ctypes.data_as(f64),
+        ctypes.byref(err),
+    )
     return int(err.value)
 
 
@@ -363,12 +387,29 @@ def _mkl_symmetric_mv(lib, ia, ja, data, x, y) -> int:
     i32, f64 = ctypes.POINTER(ctypes.c_int32), ctypes.POINTER(ctypes.c_double)
     n = ia.size - 1
     handle = ctypes.c_void_p()
-    err = lib.mkl_sparse_d_create_bsr(ctypes.byref(handle), _ZERO_BASED, _ROW_MAJOR, n, n, 3, ia.ctypes.data_as(i32),
-                                      ia[1:].ctypes.data_as(i32), ja.ctypes.data_as(i32), data.ctypes.data_as(f64))
+    err = lib.mkl_sparse_d_create_bsr(
+        ctypes.byref(handle),
+        _ZERO_BASED,
+        _ROW_MAJOR,
+        n,
+        n,
+        3,
+        ia.ctypes.data_as(i32),
+        ia[1:].ctypes.data_as(i32),
+        ja.ctypes.data_as(i32),
+        data.ctypes.data_as(f64),
+    )
     if err != 0:
         return err
     try:
-        return lib.mkl_sparse_d_mv(_NON_TRANSPOSE, ctypes.c_double(1.0), handle, _Descr(_SYMMETRIC, _UPPER, _NON_UNIT),
-                                   x.ctypes.data_as(f64), ctypes.c_double(0.0), y.ctypes.data_as(f64))
+        return lib.mkl_sparse_d_mv(
+            _NON_TRANSPOSE,
+            ctypes.c_double(1.0),
+            handle,
+            _Descr(_SYMMETRIC, _UPPER, _NON_UNIT),
+            x.ctypes.data_as(f64),
+            ctypes.c_double(0.0),
+            y.ctypes.data_as(f64),
+        )
     finally:
         lib.mkl_sparse_destroy(handle)

@@ -188,10 +188,10 @@ def _write(fh, arrays: dict[str, np.ndarray]) -> None:
 
 
 def _unpack(buf) -> dict[str, np.ndarray]:
-    if bytes(buf[:len(MAGIC)]) != MAGIC:
+    if bytes(buf[: len(MAGIC)]) != MAGIC:
         raise ValueError("not a flightlife store file")
-    n = int.from_bytes(buf[len(MAGIC):len(MAGIC) + 8], "little")
-    items = json.loads(bytes(buf[len(MAGIC) + 8:len(MAGIC) + 8 + n]))
+    n = int.from_bytes(buf[len(MAGIC) : len(MAGIC) + 8], "little")
+    items = json.loads(bytes(buf[len(MAGIC) + 8 : len(MAGIC) + 8 + n]))
     start = -(-(len(MAGIC) + 8 + n) // ALIGN) * ALIGN
     out = {}
     for it in items:
@@ -199,7 +199,9 @@ def _unpack(buf) -> dict[str, np.ndarray]:
         count = int(np.prod(it["shape"], dtype=np.int64))
         if start + it["offset"] + count * dt.itemsize > len(buf):
             raise ValueError("truncated store file")
-        out[it["name"]] = np.frombuffer(buf, dtype=dt, count=count, offset=start + it["offset"]).reshape(tuple(it["shape"]))
+        out[it["name"]] = np.frombuffer(buf, dtype=dt, count=count, offset=start + it["offset"]).reshape(
+            tuple(it["shape"])
+        )
     return out
 
 

@@ -32,12 +32,18 @@ class WeldStress:
     stress_pa: float
     membrane_pa: float
     bending_pa: float
-    station_stress_pa: np.ndarray     # per station
-    station_angle_rad: np.ndarray     # station centres (unwrapped, from the start face)
+    station_stress_pa: np.ndarray  # per station
+    station_angle_rad: np.ndarray  # station centres (unwrapped, from the start face)
 
 
-def linearised(forces: np.ndarray, points: np.ndarray, zeta: np.ndarray, station: np.ndarray,
-               area: np.ndarray, station_angle: np.ndarray) -> WeldStress:
+def linearised(
+    forces: np.ndarray,
+    points: np.ndarray,
+    zeta: np.ndarray,
+    station: np.ndarray,
+    area: np.ndarray,
+    station_angle: np.ndarray,
+) -> WeldStress:
     """Linearised stress from nodal forces (k, 3) at shaft DOF points (3, k) of station ``station``.
 
     ``area`` is the shaft-face area of each station, ``zeta`` the axial height of each

@@ -9,17 +9,17 @@ from .errors import MeshError
 from .export import to_meshio, write_mesh
 from .flightmesh import BOUNDARIES, FlightMesh
 from .geometry import (
-                       THICKNESS_BASES,
-                       FlightGeometry,
-                       ThicknessProfile,
-                       axial_from_normal_depth,
-                       axial_height_m,
-                       cylinder_face_area_m2,
-                       face_normal_z,
-                       footpoint_radius_m,
-                       helicoid_area_m2,
-                       helicoid_form_profile,
-                       profile_volume_m3,
+    THICKNESS_BASES,
+    FlightGeometry,
+    ThicknessProfile,
+    axial_from_normal_depth,
+    axial_height_m,
+    cylinder_face_area_m2,
+    face_normal_z,
+    footpoint_radius_m,
+    helicoid_area_m2,
+    helicoid_form_profile,
+    profile_volume_m3,
 )
 from .gmsh_session import gmsh_session
 from .measure import face_area_m2, mesh_volume_m3
@@ -27,9 +27,28 @@ from .morph import morph
 from .quality import Quality, QualityLimits, mesh_quality
 
 __all__ = [
-    "BOUNDARIES", "FlightGeometry", "FlightMesh", "MeshError", "Quality", "QualityLimits", "THICKNESS_BASES",
-    "ThicknessProfile", "axial_from_normal_depth", "axial_height_m", "build_flight", "cylinder_face_area_m2",
-    "face_area_m2", "face_normal_z", "footpoint_radius_m", "gmsh_session", "helicoid_area_m2",
-    "helicoid_form_profile", "mesh_quality",
-    "mesh_volume_m3", "morph", "profile_volume_m3", "to_meshio", "write_mesh",
+    "BOUNDARIES",
+    "FlightGeometry",
+    "FlightMesh",
+    "MeshError",
+    "Quality",
+    "QualityLimits",
+    "THICKNESS_BASES",
+    "ThicknessProfile",
+    "axial_from_normal_depth",
+    "axial_height_m",
+    "build_flight",
+    "cylinder_face_area_m2",
+    "face_area_m2",
+    "face_normal_z",
+    "footpoint_radius_m",
+    "gmsh_session",
+    "helicoid_area_m2",
+    "helicoid_form_profile",
+    "mesh_quality",
+    "mesh_volume_m3",
+    "morph",
+    "profile_volume_m3",
+    "to_meshio",
+    "write_mesh",
 ]

@@ -13,8 +13,10 @@ from .grid import HEX_CORNERS
 FORMATS = {".msh": "gmsh", ".vtu": "vtu", ".xdmf": "xdmf"}
 
 #: skfem MeshHex1 local node -> VTK/Gmsh hexahedron order (bottom face counter-clockwise, then top).
-_VTK_HEX = [next(n for n, c in enumerate(HEX_CORNERS.tolist()) if c == list(v))
-            for v in [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]]
+_VTK_HEX = [
+    next(n for n, c in enumerate(HEX_CORNERS.tolist()) if c == list(v))
+    for v in [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+]
 
 
 def to_meshio(fm: FlightMesh, point_data: dict | None = None, cell_data: dict | None = None):

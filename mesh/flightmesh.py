@@ -74,5 +74,4 @@ class FlightMesh:
         a = self.extent_rad
         c, s = np.cos(a), np.sin(a)
         x, y, z = points
-        return np.vstack((c * x - s * y, s * x + c * y,
-                          z + self.geometry.sign * self.geometry.lead_per_rad_m * a))
+        return np.vstack((c * x - s * y, s * x + c * y, z + self.geometry.sign * self.geometry.lead_per_rad_m * a))

@@ -140,8 +140,9 @@ class ThicknessProfile:
         return float(r0 + (t0 - floor_m) / (t0 - t1) * (r1 - r0))
 
 
-def helicoid_form_profile(r_in_m: float, root_thickness_m: float, r_out_m: float,
-                          edge_thickness_m: float) -> ThicknessProfile:
+def helicoid_form_profile(
+    r_in_m: float, root_thickness_m: float, r_out_m: float, edge_thickness_m: float
+) -> ThicknessProfile:
     """The thickness of a continuous cold-rolled (helicoid) flight: linear in radius from the root
     to the edge.
 
@@ -155,6 +156,7 @@ def helicoid_form_profile(r_in_m: float, root_thickness_m: float, r_out_m: float
 
 
 # ---- analytic measures ---------------------------------------------------------------
+
 
 def face_normal_z(r_m, pitch_m: float) -> np.ndarray:
     """z component of the unit normal of the helicoid z = +-c theta: r / sqrt(r^2 + c^2)."""

@@ -54,8 +54,9 @@ def _section(g, geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, height
     c0, s0 = math.cos(th0), math.sin(th0)
     z0 = lead * th0
     rows = [0, spec.thickness_layers] + ([spec.layers] if spec.hardfacing_layers else [])
-    pts = {(i, k): geo.addPoint(radii[i] * c0, radii[i] * s0, z0 + heights[i, k])
-           for k in rows for i in range(radii.size)}
+    pts = {
+        (i, k): geo.addPoint(radii[i] * c0, radii[i] * s0, z0 + heights[i, k]) for k in rows for i in range(radii.size)
+    }
     poly = {}
     for k in rows:
         segs = [geo.addLine(pts[(i, k)], pts[(i + 1, k)]) for i in range(radii.size - 1)]
@@ -71,8 +72,9 @@ def _section(g, geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, height
             geo.mesh.setTransfiniteCurve(s, 2)
         geo.mesh.setTransfiniteCurve(left, n_layers + 1)
         geo.mesh.setTransfiniteCurve(right, n_layers + 1)
-        geo.mesh.setTransfiniteSurface(surf, "Left", [pts[(0, kb)], pts[(radii.size - 1, kb)],
-                                                      pts[(radii.size - 1, kt)], pts[(0, kt)]])
+        geo.mesh.setTransfiniteSurface(
+            surf, "Left", [pts[(0, kb)], pts[(radii.size - 1, kb)], pts[(radii.size - 1, kt)], pts[(0, kt)]]
+        )
         geo.mesh.setRecombine(2, surf)
         surfaces.append(surf)
     return surfaces
@@ -121,8 +123,18 @@ def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heig
     # pitch -> 0: Gmsh glues a full turn's end face onto its start face, and below H = 2 t the
     # axial recovery of theta is ambiguous; build with an auxiliary lead of 4 t_max per turn then
     aux = not c * 2.0 * math.pi >= 2.0 * t_max
-    key = (radii.size, spec.kind, spec.extent_rad, spec.start_rad, spec.circumferential_elements,
-           spec.thickness_layers, spec.hardfacing_layers, spec.circumferential_nodes, geom.sign, aux)
+    key = (
+        radii.size,
+        spec.kind,
+        spec.extent_rad,
+        spec.start_rad,
+        spec.circumferential_elements,
+        spec.thickness_layers,
+        spec.hardfacing_layers,
+        spec.circumferential_nodes,
+        geom.sign,
+        aux,
+    )
     for k, value in _TOPOLOGIES:
         if k == key:
             return tuple(a.copy() for a in value)
@@ -160,8 +172,13 @@ def _gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, hei
     if j.min() < 0 or j.max() > spec.circumferential_elements:
         raise RuntimeError("gmsh engine: circumferential index out of range")
     # Gmsh's positions must be the analytic ones (with the build lead)
-    ref = node_coordinates(FlightGeometry(geom.inner_radius_m, geom.outer_radius_m, 2 * math.pi * c_build,
-                                          geom.handedness), spec, radii, heights, index)
+    ref = node_coordinates(
+        FlightGeometry(geom.inner_radius_m, geom.outer_radius_m, 2 * math.pi * c_build, geom.handedness),
+        spec,
+        radii,
+        heights,
+        index,
+    )
     dev = float(np.abs(ref - p).max())
     if dev > MAX_GMSH_DEVIATION_M:
         raise RuntimeError(f"gmsh engine: node positions deviate {dev:.3g} m from the parameterisation")

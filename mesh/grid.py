@@ -85,7 +85,8 @@ def radial_grid(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile
         raise MeshError(
             f"thickness_floor_m = {floor!r}: the flight is worn through at r = {re:.6g} m, "
             f"less than one element width ({width0:.3g} m) beyond the shaft at {ri:.6g} m; "
-            f"allowed: at least r_i + {width0:.3g} m of flight above the floor")
+            f"allowed: at least r_i + {width0:.3g} m of flight above the floor"
+        )
     m = int(np.searchsorted(full, re, side="left"))  # full[m-1] < re <= full[m]
     kept = full[:m].copy()
     if m >= 2 and re - kept[-1] < 0.5 * (full[m] - full[m - 1]):
@@ -120,12 +121,14 @@ def hardfacing_nodes(spec: BuildSpec, t: np.ndarray, radii: np.ndarray, hardfaci
         k = int(np.argmax(bad_h))
         raise MeshError(
             f"hardfacing_thickness_m = {float(h[k])!r} at r = {radii[k]:.6g} m: "
-            f"allowed [0, {float(t[k]):.6g}) (the remaining hardfacing, below the thickness there)")
+            f"allowed [0, {float(t[k]):.6g}) (the remaining hardfacing, below the thickness there)"
+        )
     return h, np.maximum(h, MIN_HARDFACING_SHARE * t)
 
 
-def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile, radii: np.ndarray,
-                  hardfacing) -> np.ndarray:
+def layer_heights(
+    geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfile, radii: np.ndarray, hardfacing
+) -> np.ndarray:
     """Axial heights above the underside, shape (n_radial_nodes, layers + 1).
 
     The band boundaries (underside, base/hardfacing interface, carrying face) are read in the
@@ -140,7 +143,8 @@ def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfi
         k = int(np.argmax(t <= 0))
         raise MeshError(
             f"thickness_m = {float(t[k])!r} at r = {radii[k]:.6g} m: allowed > 0 at every kept radius "
-            f"(set thickness_floor_m to drop a worn-through edge)")
+            f"(set thickness_floor_m to drop a worn-through edge)"
+        )
     nb, nh = spec.thickness_layers, spec.hardfacing_layers
     _, band = hardfacing_nodes(spec, t, radii, hardfacing)
     base = t - band
@@ -148,8 +152,10 @@ def layer_heights(geom: FlightGeometry, spec: BuildSpec, profile: ThicknessProfi
     if geom.thickness_basis == "normal":
         if geom.pitch_m > 0 and np.any(t >= radii):
             k = int(np.argmax(t >= radii))
-            raise MeshError(f"thickness_m = {float(t[k])!r} at r = {radii[k]:.6g} m: allowed below the radius "
-                            "(a normal offset of the helicoid reaches past the axis)")
+            raise MeshError(
+                f"thickness_m = {float(t[k])!r} at r = {radii[k]:.6g} m: allowed below the radius "
+                "(a normal offset of the helicoid reaches past the axis)"
+            )
         top = geom.axial_heights_m(radii, t)
         base = geom.axial_heights_m(radii, base) if nh else top
         band = top - base
@@ -186,8 +192,9 @@ def thetas(spec: BuildSpec) -> np.ndarray:
     return spec.start_rad + spec.extent_rad * (np.arange(n + 1, dtype=float) / n)
 
 
-def node_coordinates(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heights: np.ndarray,
-                     index: np.ndarray) -> np.ndarray:
+def node_coordinates(
+    geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heights: np.ndarray, index: np.ndarray
+) -> np.ndarray:
     """Positions (3, N) of nodes with structured indices ``index`` = (i, j, k), shape (3, N)."""
     i, j, k = index
     th = thetas(spec)[j]
@@ -205,8 +212,7 @@ def structured_index(n_radial_nodes: int, spec: BuildSpec) -> np.ndarray:
 
 #: skfem MeshHex1 local node order as (di, dj, dk) offsets: xi -> radial, eta ->
 #: circumferential, zeta -> thickness (a right-handed, positively oriented map).
-HEX_CORNERS = np.array([(0, 0, 0), (0, 0, 1), (0, 1, 0), (1, 0, 0),
-                        (0, 1, 1), (1, 0, 1), (1, 1, 0), (1, 1, 1)])
+HEX_CORNERS = np.array([(0, 0, 0), (0, 0, 1), (0, 1, 0), (1, 0, 0), (0, 1, 1), (1, 0, 1), (1, 1, 0), (1, 1, 1)])
 
 
 def hex_connectivity(n_radial_nodes: int, spec: BuildSpec) -> tuple[np.ndarray, np.ndarray]:

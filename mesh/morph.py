@@ -21,12 +21,21 @@ _TOPOLOGY_CACHE = ("_facets", "_t2f", "_f2t", "_f2e", "_edges", "_t2e")
 
 
 def _acceptable(q, limits: QualityLimits) -> bool:
-    return (q.min_jacobian > 0 and q.min_scaled_jacobian >= limits.min_scaled_jacobian
-            and q.max_aspect_ratio <= limits.max_aspect_ratio)
+    return (
+        q.min_jacobian > 0
+        and q.min_scaled_jacobian >= limits.min_scaled_jacobian
+        and q.max_aspect_ratio <= limits.max_aspect_ratio
+    )
 
 
-def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness_m=KEEP,
-          limits: QualityLimits = QualityLimits(), regenerate: bool = True) -> FlightMesh:
+def morph(
+    fm: FlightMesh,
+    new_profile: ThicknessProfile,
+    *,
+    hardfacing_thickness_m=KEEP,
+    limits: QualityLimits = QualityLimits(),
+    regenerate: bool = True,
+) -> FlightMesh:
     """The mesh of ``fm`` with its nodes moved to ``new_profile``: same topology and tags.
 
     Node positions come from the same formula as the builders
@@ -49,12 +58,16 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
     """
     hf = fm.hardfacing_thickness_m if hardfacing_thickness_m is KEEP else hardfacing_thickness_m
     if (hf is None) != (fm.hardfacing_thickness_m is None):
-        raise MeshError(f"hardfacing_thickness_m = {hf!r}: allowed only when the mesh has a hardfacing layer "
-                        "(and required when it has one); regenerate with build_flight to change the layers")
+        raise MeshError(
+            f"hardfacing_thickness_m = {hf!r}: allowed only when the mesh has a hardfacing layer "
+            "(and required when it has one); regenerate with build_flight to change the layers"
+        )
     geom, spec = fm.geometry, fm.spec
     if not new_profile.covers(geom.inner_radius_m, geom.outer_radius_m):
-        raise MeshError(f"ThicknessProfile.radius_m = {new_profile.radius_m[[0, -1]].tolist()!r}: "
-                        f"allowed samples spanning [{geom.inner_radius_m:g}, {geom.outer_radius_m:g}] m")
+        raise MeshError(
+            f"ThicknessProfile.radius_m = {new_profile.radius_m[[0, -1]].tolist()!r}: "
+            f"allowed samples spanning [{geom.inner_radius_m:g}, {geom.outer_radius_m:g}] m"
+        )
     reason = ""
     try:
         radii, r_eff = radial_grid(geom, spec, new_profile)
@@ -73,10 +86,14 @@ def morph(fm: FlightMesh, new_profile: ThicknessProfile, *, hardfacing_thickness
         raise MeshError(
             f"mesh quality: min scaled Jacobian = {new.quality.min_scaled_jacobian:.3g}, max aspect ratio = "
             f"{new.quality.max_aspect_ratio:.3g}: allowed >= {limits.min_scaled_jacobian:g} and "
-            f"<= {limits.max_aspect_ratio:g} (after regeneration; {reason})")
+            f"<= {limits.max_aspect_ratio:g} (after regeneration; {reason})"
+        )
     return new
 
-def _moved(fm: FlightMesh, new_profile: ThicknessProfile, radii, heights, r_eff, hf, limits: QualityLimits) -> FlightMesh:
+
+def _moved(
+    fm: FlightMesh, new_profile: ThicknessProfile, radii, heights, r_eff, hf, limits: QualityLimits
+) -> FlightMesh:
     """The mesh with its nodes moved (topology and tags kept), checked against ``limits``; a breach raises:
     a regeneration with the same parameters would place the very same nodes."""
     geom, spec = fm.geometry, fm.spec
@@ -100,9 +117,17 @@ def _moved(fm: FlightMesh, new_profile: ThicknessProfile, radii, heights, r_eff,
     else:
         q = mesh_quality(m)
     if _acceptable(q, limits):
-        out = FlightMesh(mesh=m, geometry=geom, profile=new_profile, spec=spec, radii_m=radii,
-                         node_index=fm.node_index, effective_outer_radius_m=r_eff,
-                         hardfacing_thickness_m=hf, origin="morphed")
+        out = FlightMesh(
+            mesh=m,
+            geometry=geom,
+            profile=new_profile,
+            spec=spec,
+            radii_m=radii,
+            node_index=fm.node_index,
+            effective_outer_radius_m=r_eff,
+            hardfacing_thickness_m=hf,
+            origin="morphed",
+        )
         out.__dict__["quality"] = q
         if terms is not None:
             out.__dict__["plan_terms"] = terms
@@ -111,5 +136,5 @@ def _moved(fm: FlightMesh, new_profile: ThicknessProfile, radii, heights, r_eff,
     raise MeshError(
         f"mesh quality: min scaled Jacobian = {q.min_scaled_jacobian:.3g}, max aspect ratio = "
         f"{q.max_aspect_ratio:.3g}: allowed >= {limits.min_scaled_jacobian:g} and "
-        f"<= {limits.max_aspect_ratio:g} (refine radially or circumferentially, or use fewer layers)")
-
+        f"<= {limits.max_aspect_ratio:g} (refine radially or circumferentially, or use fewer layers)"
+    )

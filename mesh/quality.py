@@ -10,8 +10,9 @@ from .grid import HEX_CORNERS
 
 _G = 0.5 / np.sqrt(3.0)
 #: 2 x 2 x 2 Gauss points on skfem's reference hexahedron [0, 1]^3, plus the centre (last).
-_HEX_POINTS = np.array([[0.5 + a, 0.5 + b, 0.5 + c] for a in (-_G, _G) for b in (-_G, _G) for c in (-_G, _G)]
-                       + [[0.5, 0.5, 0.5]])
+_HEX_POINTS = np.array(
+    [[0.5 + a, 0.5 + b, 0.5 + c] for a in (-_G, _G) for b in (-_G, _G) for c in (-_G, _G)] + [[0.5, 0.5, 0.5]]
+)
 
 
 def _hex_shape_gradients(xi: np.ndarray) -> np.ndarray:
@@ -56,9 +57,11 @@ class QualityLimits:
 
 def _det3(j: np.ndarray) -> np.ndarray:
     """Determinants of (..., 3, 3) matrices by the explicit rule (much faster than linalg.det here)."""
-    return (j[..., 0, 0] * (j[..., 1, 1] * j[..., 2, 2] - j[..., 1, 2] * j[..., 2, 1])
-            - j[..., 0, 1] * (j[..., 1, 0] * j[..., 2, 2] - j[..., 1, 2] * j[..., 2, 0])
-            + j[..., 0, 2] * (j[..., 1, 0] * j[..., 2, 1] - j[..., 1, 1] * j[..., 2, 0]))
+    return (
+        j[..., 0, 0] * (j[..., 1, 1] * j[..., 2, 2] - j[..., 1, 2] * j[..., 2, 1])
+        - j[..., 0, 1] * (j[..., 1, 0] * j[..., 2, 2] - j[..., 1, 2] * j[..., 2, 0])
+        + j[..., 0, 2] * (j[..., 1, 0] * j[..., 2, 1] - j[..., 1, 1] * j[..., 2, 0])
+    )
 
 
 def _col_norms(j: np.ndarray) -> np.ndarray:
@@ -127,8 +130,11 @@ def tet_quality(p: np.ndarray, t: np.ndarray) -> Quality:
     corner); aspect ratio longest/shortest edge."""
     x0, x1, x2, x3 = (p[:, t[c]] for c in range(4))  # (3, ne) each
     e01, e02, e03 = x1 - x0, x2 - x0, x3 - x0
-    det = (e01[0] * (e02[1] * e03[2] - e02[2] * e03[1]) - e01[1] * (e02[0] * e03[2] - e02[2] * e03[0])
-           + e01[2] * (e02[0] * e03[1] - e02[1] * e03[0]))
+    det = (
+        e01[0] * (e02[1] * e03[2] - e02[2] * e03[1])
+        - e01[1] * (e02[0] * e03[2] - e02[2] * e03[0])
+        + e01[2] * (e02[0] * e03[1] - e02[1] * e03[0])
+    )
     edges = (e01, e02, e03, x2 - x1, x3 - x1, x3 - x2)
     ln = np.sqrt(np.stack([e[0] * e[0] + e[1] * e[1] + e[2] * e[2] for e in edges]))  # (6, ne)
     c = _TET_CORNER_EDGES

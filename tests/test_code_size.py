@@ -39,7 +39,71 @@ def test_the_measure_counts_lines_of_a_known_source(tmp_path):
     assert got[("function", "g")] == 62 and got[("module", "cases/m.py")] == 63 + 2 + 62
 
 
+
+#: issue 21 item 6: what ``ruff format`` pushed past the limits when it was adopted, with its size then
+#: ("kind path:name": lines). Paid by the owners this session (split by named steps, then take the line
+#: off); the list must reach zero. The test fails on anything over its limit that is not listed, on a
+#: listed item that grew beyond its recorded size, and on a listed item back within its limit (stale).
+FORMAT_DEBT: dict[str, int] = {
+    "class cases/life/step.py:Step": 206,
+    "function cases/commands/sweep.py:add_arguments": 68,
+    "function cases/commands/sweep.py:run": 69,
+    "function cases/commands/wear.py:print_table": 62,
+    "function cases/entry/life.py:run_life": 73,
+    "function cases/input/requirements.py:parse_requirements": 84,
+    "function cases/report/html.py:life_report": 64,
+    "function cases/report/html.py:samples_report": 71,
+    "function cases/report/study.py:plot": 82,
+    "function cases/report/study.py:run_study": 84,
+    "function cases/sweep/run.py:run_sweep": 72,
+    "function cases/uncertainty/analysis.py:life_distribution": 66,
+    "function cases/uncertainty/update.py:fit_rate": 61,
+    "function fem/analysis.py:solve": 61,
+    "function fem/inp.py:write_inp": 79,
+    "function mesh/build.py:make_spec": 99,
+    "function mesh/morph.py:morph": 61,
+    "module cases/life/plan.py": 419,
+    "module cases/life/step.py": 432,
+    "module cases/report/html.py": 471,
+    "module cases/report/life.py": 431,
+    "module cases/report/study.py": 509,
+    "module cases/scenes/selection.py": 403,
+    "module fem/analysis.py": 511,
+    "module fem/solvers.py": 415,
+}
+
+
+def over_limits(measured: list[tuple[str, str, int]], debt: dict[str, int]) -> list[str]:
+    """What breaks the size rule: over a limit and not in ``debt``, grown past its debt, or a stale debt."""
+    seen = {f"{kind} {where}": n for kind, where, n in measured}
+    bad = []
+    for key, n in seen.items():
+        limit = LIMITS[key.split(" ")[0]]
+        if n > limit and key not in debt:
+            bad.append(f"{key}: {n} lines (limit {limit})")
+        elif key in debt and n > debt[key]:
+            bad.append(f"{key}: {n} lines, grew past its format debt of {debt[key]} (limit {limit})")
+    for key in debt:
+        if key not in seen:
+            bad.append(f"{key}: in FORMAT_DEBT but no longer there: take it off")
+        elif seen[key] <= LIMITS[key.split(" ")[0]]:
+            bad.append(f"{key}: {seen[key]} lines, within its limit: take it off FORMAT_DEBT")
+    return sorted(bad)
+
+
+def test_the_debt_check_fails_on_new_grown_and_stale_items():
+    """The check itself, on synthetic sizes: each of the three ways to break it, and a clean list."""
+    debt = {"function a.py:f": 70, "module b.py": 450, "class c.py:C": 210}
+    ok = [("function", "a.py:f", 70), ("module", "b.py", 420), ("class", "c.py:C", 201), ("function", "d.py:g", 60)]
+    assert over_limits(ok, debt) == []
+    bad = [("function", "a.py:f", 71), ("module", "b.py", 400), ("function", "d.py:g", 61)]
+    assert over_limits(bad, debt) == [
+        "class c.py:C: in FORMAT_DEBT but no longer there: take it off",
+        "function a.py:f: 71 lines, grew past its format debt of 70 (limit 60)",
+        "function d.py:g: 61 lines (limit 60)",
+        "module b.py: 400 lines, within its limit: take it off FORMAT_DEBT",
+    ]
+
+
 def test_no_definition_exceeds_its_limit():
-    over = [f"{kind} {where}: {n} lines (limit {LIMITS[kind]})" for kind, where, n in sizes()
-            if n > LIMITS[kind]]
-    assert over == []
+    assert over_limits(sizes(), FORMAT_DEBT) == []

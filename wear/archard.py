@@ -34,8 +34,14 @@ def _schedule(op: OperatingPoint | DutySchedule) -> DutySchedule:
     return op if isinstance(op, DutySchedule) else DutySchedule.single(op)
 
 
-def wear_intensity(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint | DutySchedule,
-                   kin: Kinematics = Kinematics(), g: float = G) -> np.ndarray:
+def wear_intensity(
+    r_m,
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint | DutySchedule,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+) -> np.ndarray:
     """Duty-mixed sliding power per face area, sum_i share_i p_n,i v_slide,i (W/m^2 = Pa m/s).
 
     v_slide is the Archard sliding speed: the mean slip of Eq. 6, or with
@@ -52,8 +58,15 @@ def wear_intensity(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint |
     return np.asarray(out, dtype=float)
 
 
-def depth_rate(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint | DutySchedule,
-               archard: Archard, kin: Kinematics = Kinematics(), g: float = G) -> np.ndarray:
+def depth_rate(
+    r_m,
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint | DutySchedule,
+    archard: Archard,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+) -> np.ndarray:
     """Archard depth rate hdot(r) in m/s, normal to the carrying face, duty-mixed."""
     return archard.wear_factor_per_pa * wear_intensity(r_m, flight, bulk, op, kin, g)
 
@@ -92,8 +105,14 @@ def break_radii(flight, bulk, point, kin, g=G):
     return br + push_pole_breaks(flight, bulk, kin)
 
 
-def average_rates(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint | DutySchedule,
-                  archard: Archard, kin: Kinematics = Kinematics(), g: float = G) -> AverageRates:
+def average_rates(
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint | DutySchedule,
+    archard: Archard,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+) -> AverageRates:
     """Area-weighted (within one pitch, what EDEM averages) and Line-1 (radial) means of hdot."""
     sched = _schedule(op)
     ri, ra = flight.inner_radius_m, flight.outer_radius_m

@@ -97,12 +97,12 @@ def stuck_columns(tan_alpha: np.ndarray, bulk: Bulk) -> np.ndarray:
 class BalancedBulk:
     """The balanced ring at one operating point (module doc)."""
 
-    surface_omega_rad_per_s: float   # shapes the free surface (Omega, or omega with free_surface "screw")
-    omega_rad_per_s: float           # the bulk's rotation Omega
-    lifting: bool                    # the mean flow slips and rises (False: co-rotating)
-    support_factor: float            # 1 + eps: each column's flight support / its weight
-    static_friction: float           # s of the co-rotating regime (nan while lifting)
-    balanced: bool                   # False only where no steady lift exists (module doc)
+    surface_omega_rad_per_s: float  # shapes the free surface (Omega, or omega with free_surface "screw")
+    omega_rad_per_s: float  # the bulk's rotation Omega
+    lifting: bool  # the mean flow slips and rises (False: co-rotating)
+    support_factor: float  # 1 + eps: each column's flight support / its weight
+    static_friction: float  # s of the co-rotating regime (nan while lifting)
+    balanced: bool  # False only where no steady lift exists (module doc)
 
 
 def _columns(om: float, w: float, flight: FlightGeometry, bulk: Bulk, fill: float, kin: Kinematics, g: float):
@@ -142,8 +142,9 @@ def _lift_terms(om: float, w: float, flight, bulk, fill, kin, g):
     x, wq, k, ta, stuck, normal, _ = _columns(om, w, flight, bulk, fill, kin, g)
     rho = bulk.density_kg_per_m3
     weight = 2.0 * math.pi * rho * g * float(np.sum(wq * k * x))
-    demand = 2.0 * math.pi * rho * g * float(np.sum(wq * k * x * x * _push(_mu(om, w, x, ta, flight, bulk, kin), ta,
-                                                                            stuck)))
+    demand = (
+        2.0 * math.pi * rho * g * float(np.sum(wq * k * x * x * _push(_mu(om, w, x, ta, flight, bulk, kin), ta, stuck)))
+    )
     vz, vc = (w - om) * flight.lead_per_rad_m, om * flight.outer_radius_m
     h = math.hypot(vz, vc)
     sin_l, cos_l = (vz / h, vc / h) if h > 0 else (0.0, 1.0)
@@ -175,8 +176,9 @@ def _static_friction(w: float, flight, bulk, fill, kin, g) -> tuple[float, bool]
     return bracketed_root(f, -mu_p, top, xtol=1e-15), True
 
 
-def balanced_bulk(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
-                  g: float = G) -> BalancedBulk:
+def balanced_bulk(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics, g: float = G
+) -> BalancedBulk:
     """The balanced ring at ``op`` (module doc); remembered for the last 64 points (frozen inputs)."""
     try:
         return _balanced_cached(flight, bulk, op, kin, g)

@@ -48,10 +48,10 @@ class DriveLoad:
     """Operating torque and power of the screw at one operating point (SI, power in kW)."""
 
     speed_rpm: float
-    torque_per_turn_nm: float       # resisting moment of the traction on one full turn
-    turns: float                    # L / H
-    torque_nm: float                # over the screw length
-    power_kw: float                 # torque_nm * omega / 1000
+    torque_per_turn_nm: float  # resisting moment of the traction on one full turn
+    turns: float  # L / H
+    torque_nm: float  # over the screw length
+    power_kw: float  # torque_nm * omega / 1000
     pressure_torque_per_turn_nm: float  # the pressure's share of torque_per_turn_nm (lifting)
     friction_torque_per_turn_nm: float  # the friction's share (dragging the bulk round)
 
@@ -59,30 +59,46 @@ class DriveLoad:
         return dict(self.__dict__)
 
 
-def traction_break_radii(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(),
-                         g: float = G) -> list[float]:
+def traction_break_radii(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(), g: float = G
+) -> list[float]:
     """Radii inside the flight where the traction has a kink (sliding starts, free surface clipped)."""
     return sorted(b for b in break_radii(flight, bulk, op, kin, g) if flight.inner_radius_m < b < flight.outer_radius_m)
 
 
-def torque_per_turn_nm(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(),
-                       g: float = G) -> tuple[float, float]:
+def torque_per_turn_nm(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(), g: float = G
+) -> tuple[float, float]:
     """(pressure part, friction part) of T_turn = 2 pi int (p c r + tau r^2) dr (module doc)."""
     x, w = radial_nodes(flight.inner_radius_m, flight.outer_radius_m, traction_break_radii(flight, bulk, op, kin, g))
     t = carrying_face_traction(x, flight, bulk, op, kin, g)
     c = flight.lead_per_rad_m
-    return (float(2.0 * math.pi * np.sum(w * t.pressure_pa * c * x)),
-            float(2.0 * math.pi * np.sum(w * t.shear_pa * x * x)))
+    return (
+        float(2.0 * math.pi * np.sum(w * t.pressure_pa * c * x)),
+        float(2.0 * math.pi * np.sum(w * t.shear_pa * x * x)),
+    )
 
 
-def operating_torque(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, length_m: float,
-                     kin: Kinematics = Kinematics(), g: float = G) -> DriveLoad:
+def operating_torque(
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint,
+    length_m: float,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+) -> DriveLoad:
     """Torque over the screw length ``length_m`` and the drive power at ``op`` (module doc)."""
     if not (isinstance(length_m, (int, float)) and math.isfinite(length_m) and length_m > 0.0):
         raise InputError(f"length_m = {length_m!r}: allowed (0, inf) (the screw length)")
     tp, tf = torque_per_turn_nm(flight, bulk, op, kin, g)
     turns = length_m / flight.pitch_m
     torque = turns * (tp + tf)
-    return DriveLoad(speed_rpm=op.speed_rpm, torque_per_turn_nm=tp + tf, turns=turns, torque_nm=torque,
-                     power_kw=torque * op.omega_rad_per_s / 1e3, pressure_torque_per_turn_nm=tp,
-                     friction_torque_per_turn_nm=tf)
+    return DriveLoad(
+        speed_rpm=op.speed_rpm,
+        torque_per_turn_nm=tp + tf,
+        turns=turns,
+        torque_nm=torque,
+        power_kw=torque * op.omega_rad_per_s / 1e3,
+        pressure_torque_per_turn_nm=tp,
+        friction_torque_per_turn_nm=tf,
+    )

@@ -40,12 +40,12 @@ class Equilibrium:
 
     weight_n: float
     flight_axial_n: float
-    casing_axial_n: float           # mu_g N sin(lambda), downward on the bulk
+    casing_axial_n: float  # mu_g N sin(lambda), downward on the bulk
     flight_torque_nm: float
-    casing_torque_nm: float         # mu_g N r_a cos(lambda)
+    casing_torque_nm: float  # mu_g N r_a cos(lambda)
     casing_normal_n: float
-    axial_residual: float           # (F_z - W - casing axial) / W
-    moment_residual: float          # (T_f - T_w) / max(T_f, T_w)
+    axial_residual: float  # (F_z - W - casing axial) / W
+    moment_residual: float  # (T_f - T_w) / max(T_f, T_w)
 
     @property
     def support_ratio(self) -> float:
@@ -56,8 +56,14 @@ class Equilibrium:
         return {**self.__dict__, "support_ratio": self.support_ratio}
 
 
-def equilibrium(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(),
-                g: float = G, panels: int = 16) -> Equilibrium:
+def equilibrium(
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+    panels: int = 16,
+) -> Equilibrium:
     """The balances of the bulk of ``kin`` at ``op`` (module doc)."""
     ri, ra, c = flight.inner_radius_m, flight.outer_radius_m, flight.lead_per_rad_m
     x, wq = radial_nodes(ri, ra, break_radii(flight, bulk, op, kin, g), panels=panels)
@@ -79,7 +85,13 @@ def equilibrium(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kin
     sin_l, cos_l = (vz / h, va / h) if h > 0 else (0.0, 1.0)
     friction = bulk.shell_friction * normal
     tw, fwz = friction * ra * cos_l, friction * sin_l
-    return Equilibrium(weight_n=weight, flight_axial_n=fz, casing_axial_n=fwz, flight_torque_nm=tf,
-                       casing_torque_nm=tw, casing_normal_n=normal,
-                       axial_residual=(fz - weight - fwz) / weight if weight > 0 else 0.0,
-                       moment_residual=(tf - tw) / max(tf, tw) if max(tf, tw) > 0 else 0.0)
+    return Equilibrium(
+        weight_n=weight,
+        flight_axial_n=fz,
+        casing_axial_n=fwz,
+        flight_torque_nm=tf,
+        casing_torque_nm=tw,
+        casing_normal_n=normal,
+        axial_residual=(fz - weight - fwz) / weight if weight > 0 else 0.0,
+        moment_residual=(tf - tw) / max(tf, tw) if max(tf, tw) > 0 else 0.0,
+    )

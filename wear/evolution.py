@@ -218,14 +218,16 @@ class WearModel:
             raise InputError("step: no wear anywhere (all rates are zero) and no max_dt given")
         return self.advance(state, dt)
 
-    def time_to_thickness(self, state: ThicknessState, target_m: float, max_dt: float = math.inf,
-                          max_steps: int = 1_000_000) -> float:
+    def time_to_thickness(
+        self, state: ThicknessState, target_m: float, max_dt: float = math.inf, max_steps: int = 1_000_000
+    ) -> float:
         """Time from ``state`` until the thinnest remaining radius reaches ``target_m`` (state's basis).
 
         Marches with adaptive steps (at most ``max_dt``); inside the last step the
         crossing is found by linear interpolation of the minimum thickness.
         Returns inf if it never gets there.
         """
+
         def tmin(s):
             return float(np.min(s.thickness_m - s.loss_m))
 
@@ -261,8 +263,15 @@ def initial_state(wc: WearCase, r_m=None, thickness_m=None) -> ThicknessState:
     r = radial_grid(wc) if r_m is None else np.asarray(r_m, dtype=float)
     hf = wc.layers.hardfacing.thickness_m if wc.layers.hardfacing is not None else 0.0
     t0 = wc.flight.thickness_m if thickness_m is None else np.asarray(thickness_m, dtype=float)
-    return ThicknessState(r_m=r, depth_m=np.zeros_like(r), time_s=0.0, thickness_m=t0,
-                          pitch_m=wc.flight.pitch_m, hardfacing_m=hf, thickness_basis=wc.flight.thickness_basis)
+    return ThicknessState(
+        r_m=r,
+        depth_m=np.zeros_like(r),
+        time_s=0.0,
+        thickness_m=t0,
+        pitch_m=wc.flight.pitch_m,
+        hardfacing_m=hf,
+        thickness_basis=wc.flight.thickness_basis,
+    )
 
 
 def wear_model(wc: WearCase, r_m=None, g: float = G) -> WearModel:
@@ -270,6 +279,10 @@ def wear_model(wc: WearCase, r_m=None, g: float = G) -> WearModel:
     r = radial_grid(wc) if r_m is None else np.asarray(r_m, dtype=float)
     inten = wear_intensity(r, wc.flight, wc.bulk, wc.duty, wc.kinematics, g)
     hf = wc.layers.hardfacing
-    return WearModel(r_m=r, intensity_w_per_m2=inten, coefficient=wc.archard.coefficient,
-                     base_hardness_pa=wc.layers.base_hardness_pa,
-                     hardfacing_hardness_pa=hf.hardness_pa if hf is not None else wc.layers.base_hardness_pa)
+    return WearModel(
+        r_m=r,
+        intensity_w_per_m2=inten,
+        coefficient=wc.archard.coefficient,
+        base_hardness_pa=wc.layers.base_hardness_pa,
+        hardfacing_hardness_pa=hf.hardness_pa if hf is not None else wc.layers.base_hardness_pa,
+    )

@@ -39,7 +39,7 @@ from .params import FlightGeometry, G, InputError
 def fill_parameter(omega_rad_per_s: float, flight: FlightGeometry, g: float = G) -> float:
     """q = omega^2 (r_a^2 - r_i^2) / (4 g H), the dimensionless paraboloid rise / 2."""
     ri, ra, h = flight.inner_radius_m, flight.outer_radius_m, flight.pitch_m
-    return omega_rad_per_s ** 2 * (ra * ra - ri * ri) / (4.0 * g * h)
+    return omega_rad_per_s**2 * (ra * ra - ri * ri) / (4.0 * g * h)
 
 
 def fill_case_q(q: float, fill: float) -> str:
@@ -80,8 +80,9 @@ def _s0(q: float, fill: float, case: str) -> float:
     return 0.5 - 2.0 * q * (1.0 - fill)
 
 
-def free_surface_normalised(r_m, flight: FlightGeometry, fill: float, omega_rad_per_s: float,
-                            g: float = G) -> np.ndarray:
+def free_surface_normalised(
+    r_m, flight: FlightGeometry, fill: float, omega_rad_per_s: float, g: float = G
+) -> np.ndarray:
     """Unclipped normalised paraboloid s(r) = (k* + omega^2 r^2 / 2g) / H with k* from the
     volume constraint of the CLIPPED surface."""
     q = fill_parameter(omega_rad_per_s, flight, g)
@@ -119,8 +120,9 @@ def clip_radii(flight: FlightGeometry, fill: float, omega_rad_per_s: float, g: f
     return sorted(out)
 
 
-def eq17_printed(r_m, flight: FlightGeometry, fill: float, omega_rad_per_s: float, case: str,
-                 g: float = G) -> np.ndarray:
+def eq17_printed(
+    r_m, flight: FlightGeometry, fill: float, omega_rad_per_s: float, case: str, g: float = G
+) -> np.ndarray:
     """The four closed forms of Eq. 17 exactly as printed (unclipped).
 
     Reading taken: r_w in case III is r_i (errata). These are a cross-check
@@ -131,15 +133,15 @@ def eq17_printed(r_m, flight: FlightGeometry, fill: float, omega_rad_per_s: floa
     ri, ra, h, w, phi = flight.inner_radius_m, flight.outer_radius_m, flight.pitch_m, omega_rad_per_s, fill
     a = w * w / (2.0 * g)
     if case == "I":
-        return phi * h - w * w / (4.0 * g) * (ra ** 2 + ri ** 2) + a * r ** 2
+        return phi * h - w * w / (4.0 * g) * (ra**2 + ri**2) + a * r**2
     if case == "II":
-        return w * ra * math.sqrt(h * phi * (ra ** 2 - ri ** 2) / (g * ra ** 2)) - a * (ra ** 2 - r ** 2)
+        return w * ra * math.sqrt(h * phi * (ra**2 - ri**2) / (g * ra**2)) - a * (ra**2 - r**2)
     if case == "III":
         rw = ri
-        inner = h / g * (ra ** 2 * (1.0 - phi * (ra ** 2 - ri ** 2) / ra ** 2) - ri ** 2)
-        return h - w * math.sqrt(max(inner, 0.0)) + a * (r ** 2 - rw ** 2)  # inner = 0 at phi = 1
+        inner = h / g * (ra**2 * (1.0 - phi * (ra**2 - ri**2) / ra**2) - ri**2)
+        return h - w * math.sqrt(max(inner, 0.0)) + a * (r**2 - rw**2)  # inner = 0 at phi = 1
     if case == "IV":
-        return h + a * (r ** 2 - h * g / (w * w) - ra ** 2 * (1.0 - phi * (ra ** 2 - ri ** 2) / ra ** 2))
+        return h + a * (r**2 - h * g / (w * w) - ra**2 * (1.0 - phi * (ra**2 - ri**2) / ra**2))
     raise InputError(f"case = {case!r}: allowed one of 'I', 'II', 'III', 'IV'")
 
 

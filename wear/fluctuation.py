@@ -78,11 +78,15 @@ def ive(n: int, y) -> np.ndarray:
     out = np.empty(y.shape)
     low = y <= _Y_SERIES
     x = y[low]
-    out[low] = (1.0 + _sum_of_products(0.25 * x * x, lambda k: 1.0 / (k * (k + n)), _SERIES_TERMS)) \
-        * (0.5 * x) ** n * np.exp(-x)
+    out[low] = (
+        (1.0 + _sum_of_products(0.25 * x * x, lambda k: 1.0 / (k * (k + n)), _SERIES_TERMS))
+        * (0.5 * x) ** n
+        * np.exp(-x)
+    )
     x = y[~low]
-    out[~low] = (1.0 + _sum_of_products(1.0 / x, lambda k: -(4.0 * n * n - (2.0 * k - 1.0) ** 2) / (8.0 * k),
-                                        _EXPANSION_TERMS)) / np.sqrt(2.0 * np.pi * x)
+    out[~low] = (
+        1.0 + _sum_of_products(1.0 / x, lambda k: -(4.0 * n * n - (2.0 * k - 1.0) ** 2) / (8.0 * k), _EXPANSION_TERMS)
+    ) / np.sqrt(2.0 * np.pi * x)
     return out
 
 

@@ -75,14 +75,17 @@ def critical_omega(r_m, flight: FlightGeometry, bulk: Bulk, kin: Kinematics = Ki
     return limit_speed(r, helix_angle(r, flight, kin), bulk, g) / r
 
 
-def critical_speed_rpm(r_m, flight: FlightGeometry, bulk: Bulk, kin: Kinematics = Kinematics(), g: float = G) -> np.ndarray:
+def critical_speed_rpm(
+    r_m, flight: FlightGeometry, bulk: Bulk, kin: Kinematics = Kinematics(), g: float = G
+) -> np.ndarray:
     """Critical screw speed in rpm at radius r (omega r = v_k). 125.6 rpm at r_a for
     alpha = 13.4 deg, H = 0.15 m; 583 rpm at r_i = 20 mm with the local angle."""
     return rad_per_s_to_rpm(critical_omega(r_m, flight, bulk, kin, g))
 
 
-def critical_radius(omega_rad_per_s: float, flight: FlightGeometry, bulk: Bulk,
-                    kin: Kinematics = Kinematics(), g: float = G) -> float:
+def critical_radius(
+    omega_rad_per_s: float, flight: FlightGeometry, bulk: Bulk, kin: Kinematics = Kinematics(), g: float = G
+) -> float:
     """Radius above which the bulk slides at screw speed omega (single-particle model).
 
     v_k(r) / r decreases with r, so there is one crossing: returns r_i if all

@@ -42,8 +42,9 @@ def annulus_m2(flight: FlightGeometry) -> float:
     return math.pi * (ra * ra - ri * ri)
 
 
-def mean_axial_speed_m_per_s(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
-                             kin: Kinematics = Kinematics(), g: float = G) -> float:
+def mean_axial_speed_m_per_s(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(), g: float = G
+) -> float:
     """Bulk-weighted mean axial bulk speed v_z at one operating point (module doc)."""
     w = op.omega_rad_per_s
     if w <= 0.0:
@@ -60,8 +61,9 @@ def mean_axial_speed_m_per_s(flight: FlightGeometry, bulk: Bulk, op: OperatingPo
     return float(np.sum(mass * vz)) / total if total > 0 else 0.0
 
 
-def mass_flow_kg_per_s(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
-                       kin: Kinematics = Kinematics(), g: float = G) -> float:
+def mass_flow_kg_per_s(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(), g: float = G
+) -> float:
     """rho phi pi (r_a^2 - r_i^2) v_z at one operating point (module doc)."""
     return bulk.density_kg_per_m3 * op.fill * annulus_m2(flight) * mean_axial_speed_m_per_s(flight, bulk, op, kin, g)
 

@@ -57,16 +57,31 @@ class FlightGeometry:
     thickness_basis: str = "normal"
 
     def __post_init__(self):
-        _require(_finite(self.inner_radius_m) and self.inner_radius_m > 0,
-                 "inner_radius_m", self.inner_radius_m, "(0, outer_radius_m)")
-        _require(_finite(self.outer_radius_m) and self.outer_radius_m > self.inner_radius_m,
-                 "outer_radius_m", self.outer_radius_m, f"> inner_radius_m = {self.inner_radius_m}")
-        _require(_finite(self.pitch_m) and self.pitch_m > 0, "pitch_m", self.pitch_m,
-                 "(0, inf) (the wear model needs a helicoid)")
-        _require(_finite(self.thickness_m) and self.thickness_m > 0, "thickness_m",
-                 self.thickness_m, "(0, inf)")
-        _require(self.thickness_basis in ("normal", "axial"), "thickness_basis", self.thickness_basis,
-                 "one of 'normal', 'axial'")
+        _require(
+            _finite(self.inner_radius_m) and self.inner_radius_m > 0,
+            "inner_radius_m",
+            self.inner_radius_m,
+            "(0, outer_radius_m)",
+        )
+        _require(
+            _finite(self.outer_radius_m) and self.outer_radius_m > self.inner_radius_m,
+            "outer_radius_m",
+            self.outer_radius_m,
+            f"> inner_radius_m = {self.inner_radius_m}",
+        )
+        _require(
+            _finite(self.pitch_m) and self.pitch_m > 0,
+            "pitch_m",
+            self.pitch_m,
+            "(0, inf) (the wear model needs a helicoid)",
+        )
+        _require(_finite(self.thickness_m) and self.thickness_m > 0, "thickness_m", self.thickness_m, "(0, inf)")
+        _require(
+            self.thickness_basis in ("normal", "axial"),
+            "thickness_basis",
+            self.thickness_basis,
+            "one of 'normal', 'axial'",
+        )
 
     @property
     def lead_per_rad_m(self) -> float:
@@ -86,16 +101,33 @@ class Bulk:
     particle_diameter_m: float = 0.016  # D_p: cancels in the consistent Eq. 9-10 (pressure)
 
     def __post_init__(self):
-        _require(_finite(self.density_kg_per_m3) and self.density_kg_per_m3 > 0,
-                 "density_kg_per_m3", self.density_kg_per_m3, "(0, inf)")
-        _require(_finite(self.flight_friction_angle_deg) and 0 < self.flight_friction_angle_deg < 90,
-                 "flight_friction_angle_deg", self.flight_friction_angle_deg, "(0, 90)")
-        _require(_finite(self.shell_friction) and self.shell_friction > 0,
-                 "shell_friction", self.shell_friction, "(0, inf)")
-        _require(_finite(self.internal_friction) and self.internal_friction >= 0,
-                 "internal_friction", self.internal_friction, "[0, inf)")
-        _require(_finite(self.particle_diameter_m) and self.particle_diameter_m > 0,
-                 "particle_diameter_m", self.particle_diameter_m, "(0, inf)")
+        _require(
+            _finite(self.density_kg_per_m3) and self.density_kg_per_m3 > 0,
+            "density_kg_per_m3",
+            self.density_kg_per_m3,
+            "(0, inf)",
+        )
+        _require(
+            _finite(self.flight_friction_angle_deg) and 0 < self.flight_friction_angle_deg < 90,
+            "flight_friction_angle_deg",
+            self.flight_friction_angle_deg,
+            "(0, 90)",
+        )
+        _require(
+            _finite(self.shell_friction) and self.shell_friction > 0, "shell_friction", self.shell_friction, "(0, inf)"
+        )
+        _require(
+            _finite(self.internal_friction) and self.internal_friction >= 0,
+            "internal_friction",
+            self.internal_friction,
+            "[0, inf)",
+        )
+        _require(
+            _finite(self.particle_diameter_m) and self.particle_diameter_m > 0,
+            "particle_diameter_m",
+            self.particle_diameter_m,
+            "(0, inf)",
+        )
 
     @property
     def flight_friction(self) -> float:
@@ -136,8 +168,12 @@ class DutySchedule:
     shares: tuple[float, ...]
 
     def __post_init__(self):
-        _require(len(self.points) >= 1 and len(self.points) == len(self.shares),
-                 "duty", len(self.points), "one share per operating point, at least one point")
+        _require(
+            len(self.points) >= 1 and len(self.points) == len(self.shares),
+            "duty",
+            len(self.points),
+            "one share per operating point, at least one point",
+        )
         for s in self.shares:
             _require(_finite(s) and 0 < s <= 1, "duty share", s, "(0, 1]")
         total = sum(self.shares)
@@ -177,10 +213,12 @@ class Layer:
     hardness_pa: float
 
     def __post_init__(self):
-        _require(_finite(self.thickness_m) and self.thickness_m > 0, "hardfacing thickness_m",
-                 self.thickness_m, "(0, inf)")
-        _require(_finite(self.hardness_pa) and self.hardness_pa > 0, "hardfacing hardness_pa",
-                 self.hardness_pa, "(0, inf)")
+        _require(
+            _finite(self.thickness_m) and self.thickness_m > 0, "hardfacing thickness_m", self.thickness_m, "(0, inf)"
+        )
+        _require(
+            _finite(self.hardness_pa) and self.hardness_pa > 0, "hardfacing hardness_pa", self.hardness_pa, "(0, inf)"
+        )
 
 
 @dataclass(frozen=True)
@@ -196,8 +234,12 @@ class LayeredHardness:
     hardfacing: Layer | None = None
 
     def __post_init__(self):
-        _require(_finite(self.base_hardness_pa) and self.base_hardness_pa > 0,
-                 "base_hardness_pa", self.base_hardness_pa, "(0, inf)")
+        _require(
+            _finite(self.base_hardness_pa) and self.base_hardness_pa > 0,
+            "base_hardness_pa",
+            self.base_hardness_pa,
+            "(0, inf)",
+        )
 
 
 #: How the helix angle alpha enters the kinematics and the pressure.
@@ -262,23 +304,47 @@ class Kinematics:
 
     def __post_init__(self):
         _require(self.helix_angle in HELIX_ANGLE, "helix_angle", self.helix_angle, "one of " + ", ".join(HELIX_ANGLE))
-        _require(_finite(self.helix_angle_deg) and 0 < self.helix_angle_deg < 90,
-                 "helix_angle_deg", self.helix_angle_deg, "(0, 90)")
-        _require(self.bulk_rotation in BULK_ROTATION, "bulk_rotation", self.bulk_rotation,
-                 "one of " + ", ".join(BULK_ROTATION))
-        _require(self.free_surface in FREE_SURFACE, "free_surface", self.free_surface,
-                 "one of " + ", ".join(FREE_SURFACE))
-        _require(self.shell_pressure in SHELL_PRESSURE, "shell_pressure", self.shell_pressure,
-                 "one of " + ", ".join(SHELL_PRESSURE))
-        _require(self.fluctuation in FLUCTUATION, "fluctuation", self.fluctuation,
-                 "one of " + ", ".join(FLUCTUATION))
-        _require(not (self.shell_pressure == "janssen" and self.bulk_rotation != "ring"),
-                 "shell_pressure", self.shell_pressure, "'janssen' only with bulk_rotation = 'ring'")
+        _require(
+            _finite(self.helix_angle_deg) and 0 < self.helix_angle_deg < 90,
+            "helix_angle_deg",
+            self.helix_angle_deg,
+            "(0, 90)",
+        )
+        _require(
+            self.bulk_rotation in BULK_ROTATION,
+            "bulk_rotation",
+            self.bulk_rotation,
+            "one of " + ", ".join(BULK_ROTATION),
+        )
+        _require(
+            self.free_surface in FREE_SURFACE, "free_surface", self.free_surface, "one of " + ", ".join(FREE_SURFACE)
+        )
+        _require(
+            self.shell_pressure in SHELL_PRESSURE,
+            "shell_pressure",
+            self.shell_pressure,
+            "one of " + ", ".join(SHELL_PRESSURE),
+        )
+        _require(self.fluctuation in FLUCTUATION, "fluctuation", self.fluctuation, "one of " + ", ".join(FLUCTUATION))
+        _require(
+            not (self.shell_pressure == "janssen" and self.bulk_rotation != "ring"),
+            "shell_pressure",
+            self.shell_pressure,
+            "'janssen' only with bulk_rotation = 'ring'",
+        )
         _require(self.pressure in PRESSURE, "pressure", self.pressure, "one of " + ", ".join(PRESSURE))
-        _require(not (self.pressure == "balance" and (self.bulk_rotation != "ring" or self.helix_angle != "local")),
-                 "pressure", self.pressure, "'balance' only with bulk_rotation = 'ring' and helix_angle = 'local'")
-        _require(not (self.free_surface == "bulk" and self.bulk_rotation != "ring"),
-                 "free_surface", self.free_surface, "'bulk' only with bulk_rotation = 'ring'")
+        _require(
+            not (self.pressure == "balance" and (self.bulk_rotation != "ring" or self.helix_angle != "local")),
+            "pressure",
+            self.pressure,
+            "'balance' only with bulk_rotation = 'ring' and helix_angle = 'local'",
+        )
+        _require(
+            not (self.free_surface == "bulk" and self.bulk_rotation != "ring"),
+            "free_surface",
+            self.free_surface,
+            "'bulk' only with bulk_rotation = 'ring'",
+        )
 
 
 @dataclass(frozen=True)

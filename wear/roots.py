@@ -46,14 +46,17 @@ def _inverse_quadratic(p0, p1, p2):
     (x0, f0), (x1, f1), (x2, f2) = p0, p1, p2
     if f0 == f1 or f0 == f2 or f1 == f2:
         return None
-    return (x0 * f1 * f2 / ((f0 - f1) * (f0 - f2)) + x1 * f0 * f2 / ((f1 - f0) * (f1 - f2))
-            + x2 * f0 * f1 / ((f2 - f0) * (f2 - f1)))
+    return (
+        x0 * f1 * f2 / ((f0 - f1) * (f0 - f2))
+        + x1 * f0 * f2 / ((f1 - f0) * (f1 - f2))
+        + x2 * f0 * f1 / ((f2 - f0) * (f2 - f1))
+    )
 
 
 def _solve(f, lo: float, hi: float, flo: float, fhi: float, xtol: float, rtol: float, max_iter: int) -> float:
     ends = [(lo, flo), (hi, fhi)]  # the true values at the ends (flo, fhi are Illinois-scaled)
-    dropped = None                  # the end replaced last
-    side = 0                        # -1: lo moved last, +1: hi moved last
+    dropped = None  # the end replaced last
+    side = 0  # -1: lo moved last, +1: hi moved last
     x = lo
     for _ in range(max_iter):
         tol = xtol + rtol * max(abs(lo), abs(hi))

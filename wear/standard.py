@@ -42,8 +42,9 @@ def _check(name: str, value, lo: float, closed_lo: bool = True) -> float:
     return float(value)
 
 
-def din15262_power_w(mass_flow_kg_per_s: float, length_m: float, lift_m: float, progress_resistance: float,
-                     g_m_per_s2: float = 9.81) -> float:
+def din15262_power_w(
+    mass_flow_kg_per_s: float, length_m: float, lift_m: float, progress_resistance: float, g_m_per_s2: float = 9.81
+) -> float:
     """P = m_dot g (lambda L + H) in W: DIN 15262 / CEMA's P[kW] = Q[t/h] (lambda L + H) / 367 (module doc).
 
     ``g_m_per_s2 = 9.81`` is the standard's own rounding (3600 / 9.81 = 367).
@@ -58,8 +59,9 @@ def din15262_power_w(mass_flow_kg_per_s: float, length_m: float, lift_m: float, 
     return m * g * (lam * length + float(lift_m))
 
 
-def equivalent_progress_resistance(power_w: float, mass_flow_kg_per_s: float, length_m: float, lift_m: float,
-                                   g_m_per_s2: float = 9.81) -> float:
+def equivalent_progress_resistance(
+    power_w: float, mass_flow_kg_per_s: float, length_m: float, lift_m: float, g_m_per_s2: float = 9.81
+) -> float:
     """The lambda at which :func:`din15262_power_w` gives ``power_w`` (nan without mass flow)."""
     if mass_flow_kg_per_s <= 0.0 or length_m <= 0.0:
         return math.nan

@@ -94,8 +94,9 @@ def _check_r(r, flight: FlightGeometry) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- ring model
-def _ring_lift_omega(flight: FlightGeometry, bulk: Bulk, fill: float, surface_omega: float,
-                     kin: Kinematics, g: float = G) -> float:
+def _ring_lift_omega(
+    flight: FlightGeometry, bulk: Bulk, fill: float, surface_omega: float, kin: Kinematics, g: float = G
+) -> float:
     """Bulk angular speed at which shell drag balances the lifting demand of the whole bulk.
 
     Torque balance per radian of the bulk in one pitch (rigid bulk rotation Omega):
@@ -123,8 +124,9 @@ def _ring_lift_omega(flight: FlightGeometry, bulk: Bulk, fill: float, surface_om
     return math.sqrt(max(demand, 0.0) / np.sum(w * k * x))
 
 
-def _ring_residual(om: float, w: float, fill: float, flight: FlightGeometry, bulk: Bulk, kin: Kinematics,
-                   g: float = G) -> float:
+def _ring_residual(
+    om: float, w: float, fill: float, flight: FlightGeometry, bulk: Bulk, kin: Kinematics, g: float = G
+) -> float:
     """Shell drag minus lifting demand (torque per radian / rho) at bulk speed ``om``, with fluctuations.
 
     As :func:`_ring_lift_omega`, but the flight's friction on a column is the
@@ -150,8 +152,9 @@ def _ring_residual(om: float, w: float, fill: float, flight: FlightGeometry, bul
     return bulk.shell_friction * ra * ra * wall - demand
 
 
-def _ring_fluctuating(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
-                      g: float = G) -> tuple[float, float, bool]:
+def _ring_fluctuating(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics, g: float = G
+) -> tuple[float, float, bool]:
     """:func:`ring_bulk_omega` with fluctuating friction: the root of :func:`_ring_residual` in [0, omega]."""
     w = op.omega_rad_per_s
     f = lambda om: _ring_residual(om, w, op.fill, flight, bulk, kin, g)  # noqa: E731
@@ -164,8 +167,9 @@ def _ring_fluctuating(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, ki
     return surf(om), om, True
 
 
-def ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
-                    g: float = G) -> tuple[float, float, bool]:
+def ring_bulk_omega(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics, g: float = G
+) -> tuple[float, float, bool]:
     """(surface omega, bulk omega, lifting?) of the ring model at one operating point.
 
     A pure function of frozen values, so it is remembered (the last 64 operating points):
@@ -182,8 +186,9 @@ def _ring_bulk_omega_cached(flight, bulk, op, kin, g):
     return _ring_bulk_omega(flight, bulk, op, kin, g)
 
 
-def _ring_bulk_omega(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics,
-                     g: float = G) -> tuple[float, float, bool]:
+def _ring_bulk_omega(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics, g: float = G
+) -> tuple[float, float, bool]:
     w = op.omega_rad_per_s
     if w == 0.0:
         return 0.0, 0.0, False
@@ -230,8 +235,15 @@ def ring_critical_rpm(flight: FlightGeometry, bulk: Bulk, fill: float, kin: Kine
 
 
 # ---------------------------------------------------------------- bulk motion
-def bulk_motion(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
-                kin: Kinematics = Kinematics(), g: float = G, ring_solution=None) -> BulkMotion:
+def bulk_motion(
+    r_m,
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+    ring_solution=None,
+) -> BulkMotion:
     """Fill height, bulk speed, sliding speed and regime at each radius.
 
     ``ring_solution``: a precomputed :func:`ring_bulk_omega` result (saves the
@@ -262,10 +274,19 @@ def bulk_motion(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
     regime = np.where(empty, EMPTY, np.where(vs > 0.0, SLIDING, STATIC))
     sigma = fluctuation_speed(flight, bulk, w) if kin.fluctuation == "shear" else 0.0
     archard = np.where(empty, 0.0, mean_slip_speed(vs, sigma)) if sigma > 0.0 else vs
-    return BulkMotion(r_m=r, fill_height_m=k, helix_angle_rad=alpha, bulk_speed_m_per_s=vb,
-                      sliding_speed_m_per_s=vs, regime=regime, surface_omega_rad_per_s=surface,
-                      ring_omega_rad_per_s=ring, fluctuation_speed_m_per_s=sigma, archard_speed_m_per_s=archard,
-                      **extra)
+    return BulkMotion(
+        r_m=r,
+        fill_height_m=k,
+        helix_angle_rad=alpha,
+        bulk_speed_m_per_s=vb,
+        sliding_speed_m_per_s=vs,
+        regime=regime,
+        surface_omega_rad_per_s=surface,
+        ring_omega_rad_per_s=ring,
+        fluctuation_speed_m_per_s=sigma,
+        archard_speed_m_per_s=archard,
+        **extra,
+    )
 
 
 def _balanced_traction(m: BulkMotion, bulk: Bulk, g: float) -> tuple[np.ndarray, np.ndarray]:
@@ -289,9 +310,16 @@ def traction_from_motion(m: BulkMotion, bulk: Bulk, g: float = G) -> Traction:
     r, a, k, vb = m.r_m, m.helix_angle_rad, m.fill_height_m, m.bulk_speed_m_per_s
     if m.pressure_model == "balance":
         p, tau = _balanced_traction(m, bulk, g)
-        return Traction(pressure_pa=p, shear_pa=tau, sliding_speed_m_per_s=m.sliding_speed_m_per_s,
-                        regime=m.regime, fill_height_m=k, helix_angle_rad=a, bulk_speed_m_per_s=vb,
-                        archard_speed_m_per_s=m.archard_speed_m_per_s)
+        return Traction(
+            pressure_pa=p,
+            shear_pa=tau,
+            sliding_speed_m_per_s=m.sliding_speed_m_per_s,
+            regime=m.regime,
+            fill_height_m=k,
+            helix_angle_rad=a,
+            bulk_speed_m_per_s=vb,
+            archard_speed_m_per_s=m.archard_speed_m_per_s,
+        )
     ca, sa = np.cos(a), np.sin(a)
     cent = vb * vb / r  # centripetal acceleration of the bulk, m/s^2
     p = bulk.density_kg_per_m3 * k * (g * ca + bulk.internal_friction * cent * sa)
@@ -302,13 +330,27 @@ def traction_from_motion(m: BulkMotion, bulk: Bulk, g: float = G) -> Traction:
         mu_p = mu_p * mean_friction_fraction(m.sliding_speed_m_per_s, m.fluctuation_speed_m_per_s)
     tau = np.where(m.regime == SLIDING, mu_p * p, ratio * p)
     tau = np.where(m.regime == EMPTY, 0.0, tau)
-    return Traction(pressure_pa=p, shear_pa=tau, sliding_speed_m_per_s=m.sliding_speed_m_per_s,
-                    regime=m.regime, fill_height_m=k, helix_angle_rad=a, bulk_speed_m_per_s=vb,
-                    archard_speed_m_per_s=m.archard_speed_m_per_s)
+    return Traction(
+        pressure_pa=p,
+        shear_pa=tau,
+        sliding_speed_m_per_s=m.sliding_speed_m_per_s,
+        regime=m.regime,
+        fill_height_m=k,
+        helix_angle_rad=a,
+        bulk_speed_m_per_s=vb,
+        archard_speed_m_per_s=m.archard_speed_m_per_s,
+    )
 
 
-def carrying_face_traction(r_m, flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
-                           kin: Kinematics = Kinematics(), g: float = G, ring_solution=None) -> Traction:
+def carrying_face_traction(
+    r_m,
+    flight: FlightGeometry,
+    bulk: Bulk,
+    op: OperatingPoint,
+    kin: Kinematics = Kinematics(),
+    g: float = G,
+    ring_solution=None,
+) -> Traction:
     """Traction of the bulk on the carrying face at radii ``r_m`` (arrays over r).
 
     ``pressure_pa`` acts along the face normal, into the flight; ``shear_pa``
@@ -318,8 +360,9 @@ def carrying_face_traction(r_m, flight: FlightGeometry, bulk: Bulk, op: Operatin
     return traction_from_motion(bulk_motion(r_m, flight, bulk, op, kin, g, ring_solution), bulk, g)
 
 
-def traction_function(flight: FlightGeometry, bulk: Bulk, op: OperatingPoint,
-                      kin: Kinematics = Kinematics(), g: float = G):
+def traction_function(
+    flight: FlightGeometry, bulk: Bulk, op: OperatingPoint, kin: Kinematics = Kinematics(), g: float = G
+):
     """``r -> (pressure_pa, shear_pa)``: the FEM load, the very same formula.
 
     Radii are clipped to [r_i, r_a] (a mesh node may sit a rounding error

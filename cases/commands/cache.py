@@ -26,9 +26,15 @@ def run(args: argparse.Namespace) -> int:
     cap = store.max_bytes()
     removed = store.clear(folder) if args.clear and folder is not None else (0, 0)
     files, size = store.usage(folder)
-    summary = {"directory": None if folder is None else str(folder), "files": files, "bytes": size,
-               "max_bytes": cap, "max_files": store.MAX_FILES, "removed_files": removed[0],
-               "removed_bytes": removed[1]}
+    summary = {
+        "directory": None if folder is None else str(folder),
+        "files": files,
+        "bytes": size,
+        "max_bytes": cap,
+        "max_files": store.MAX_FILES,
+        "removed_files": removed[0],
+        "removed_bytes": removed[1],
+    }
     if args.json:
         print_json(summary)
         return 0
@@ -37,6 +43,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.clear:
         print(f"removed {removed[0]} files, {removed[1] / 1e6:.1f} MB from {folder}")
-    print(f"topology store {folder}: {files} files, {size / 1e6:.1f} MB (cap {cap / 1e6:g} MB, {store.MAX_MB_ENV}; "
-          f"at most {store.MAX_FILES} files; the least recently used go first)")
+    print(
+        f"topology store {folder}: {files} files, {size / 1e6:.1f} MB (cap {cap / 1e6:g} MB, {store.MAX_MB_ENV}; "
+        f"at most {store.MAX_FILES} files; the least recently used go first)"
+    )
     return 0

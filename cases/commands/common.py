@@ -14,8 +14,13 @@ def add_case_arguments(parser: argparse.ArgumentParser) -> None:
     """``CASE`` and repeatable ``--set key=value``."""
     parser.add_argument("case", metavar="CASE", help="case file (.toml), e.g. cases/lx200.toml")
     parser.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-        help="override a case key, e.g. --set operation.speed_rpm=200 (repeatable)")
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a case key, e.g. --set operation.speed_rpm=200 (repeatable)",
+    )
 
 
 def case_from_args(args: argparse.Namespace) -> Case:

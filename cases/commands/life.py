@@ -24,13 +24,25 @@ HELP = "predict the remaining life of the flight and the governing failure crite
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_case_arguments(parser)
-    parser.add_argument("--out", default=None, metavar="DIR",
-                        help="output folder (default: out/<case name>); an existing one is kept as DIR.old-*")
+    parser.add_argument(
+        "--out",
+        default=None,
+        metavar="DIR",
+        help="output folder (default: out/<case name>); an existing one is kept as DIR.old-*",
+    )
     parser.add_argument("--no-output", action="store_true", help="write nothing; print the result only")
-    parser.add_argument("--inspection", default=None, metavar="FILE.csv",
-                        help="start from a measured profile (radius_m, thickness_m, operating_hours)")
-    parser.add_argument("--model", default=None, metavar="MODEL",
-                        help="structural model: sector | turn | turns:N | plate (default: fem.model)")
+    parser.add_argument(
+        "--inspection",
+        default=None,
+        metavar="FILE.csv",
+        help="start from a measured profile (radius_m, thickness_m, operating_hours)",
+    )
+    parser.add_argument(
+        "--model",
+        default=None,
+        metavar="MODEL",
+        help="structural model: sector | turn | turns:N | plate (default: fem.model)",
+    )
     parser.add_argument("--json", action="store_true", help="print summary.json to stdout")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar (batch use)")
     from . import life_samples
@@ -56,9 +68,14 @@ def run(args: argparse.Namespace) -> int:
         from .process import one_blas_thread
 
         one_blas_thread()
-    result = run_life(args.case, args.overrides, inspection=args.inspection, model=args.model,
-                      keep_fields=out_dir is not None,
-                      progress=not (args.quiet or args.json) and sys.stderr.isatty())
+    result = run_life(
+        args.case,
+        args.overrides,
+        inspection=args.inspection,
+        model=args.model,
+        keep_fields=out_dir is not None,
+        progress=not (args.quiet or args.json) and sys.stderr.isatty(),
+    )
     body = result.summary()
     if out_dir is not None:
         _write(result, body, out_dir)
@@ -79,9 +96,13 @@ def _write(result, body: dict, out_dir) -> None:
     extra = {k: v for k, v in body.items() if k not in own}
     body["seconds"] = extra["seconds"] = dict(pred.seconds)
     body["seconds"]["outputs"] = write_outputs(  # issue 23: the trend and report.html with the readings
-        pred, out_dir, extra, run_case=restart.case if restart is not None else result.case.deterministic(),
+        pred,
+        out_dir,
+        extra,
+        run_case=restart.case if restart is not None else result.case.deterministic(),
         inspections=restart.items if restart is not None else (),
-        warnings=restart.warnings if restart is not None else ())
+        warnings=restart.warnings if restart is not None else (),
+    )
     body["out"] = extra["out"] = str(out_dir)
 
 
@@ -93,16 +114,25 @@ def _print_all(result, body: dict, out_dir) -> None:
     print("\n".join(result.plan.lines()))
     if result.drive is not None:
         from .wear import drive_line
+
         print(drive_line(result.drive))
     skipped = result.model_error_skipped
     print(result.model_error.describe() if skipped is None else f"model error estimate skipped: {skipped}")
     le = body["model_error"]["life_relative_error"]
     if _fails_at_start(pred):
-        print("estimated life error from the model: not defined (no life to err on: the flight fails "
-              "at the start; see the governing margin above)")
+        print(
+            "estimated life error from the model: not defined (no life to err on: the flight fails "
+            "at the start; see the governing margin above)"
+        )
     elif le is not None and math.isfinite(le):
-        print(f"estimated life error from the model: {le:.2%}" + (" (geometric criterion: independent of the "
-              "structural model)" if le == 0.0 else " (first order: model error / (life x |d margin / dt|))"))
+        print(
+            f"estimated life error from the model: {le:.2%}"
+            + (
+                " (geometric criterion: independent of the structural model)"
+                if le == 0.0
+                else " (first order: model error / (life x |d margin / dt|))"
+            )
+        )
     if result.requirements is not None:  # issue 25: the design check's verdict lines
         print("\n".join(result.requirements["lines"]))
 
@@ -118,14 +148,18 @@ def _print(pred, out_dir) -> None:
     elif _fails_at_start(pred):
         gov = pred.governing_criterion
         when = "when new" if not pred.start_hours else f"as inspected, at {pred.start_hours:,.1f} h"
-        print(f"fails {when}: {gov} margin {pred.history[0].margins[gov]:.3f} (below 0 fails; "
-              f"limit {pred.criteria[gov].limit})  (model {pred.model})")
+        print(
+            f"fails {when}: {gov} margin {pred.history[0].margins[gov]:.3f} (below 0 fails; "
+            f"limit {pred.criteria[gov].limit})  (model {pred.model})"
+        )
     else:
         head = f"life {pred.life_hours:,.1f} h"
         if pred.start_hours:
             head += f" ({pred.remaining_hours:,.1f} h remaining after {pred.start_hours:,.1f} h)"
-        print(f"{head}, governed by {pred.governing_criterion}  (model {pred.model}, "
-              f"tolerance {pred.tolerance_hours:g} h)")
+        print(
+            f"{head}, governed by {pred.governing_criterion}  (model {pred.model}, "
+            f"tolerance {pred.tolerance_hours:g} h)"
+        )
     print(f"{'criterion':16s} {'trips at (h)':>14s} {'final margin':>13s}  limit")
     for c in pred.criteria.values():
         trip = f"{c.trip_hours:14,.1f}" if c.trip_hours is not None else f"{'not reached':>14s}"
@@ -133,11 +167,14 @@ def _print(pred, out_dir) -> None:
             trip = f"{'at start':>14s}"
         print(f"{c.name:16s} {trip} {c.final_margin:13.3f}  {c.limit}")
     sec = pred.seconds
-    print("seconds: " + ", ".join(f"{k} {v:.3f}" for k, v in sec.items())
-          + f"; {pred.evaluations} structural evaluations"
-          + (" (" + ", ".join(f"{k} {v}" for k, v in pred.solves.items()) + ")" if pred.solves else "")
-          + _scene_solves(pred.scene_solves)
-          + f"; stopped: {pred.stop_reason}")
+    print(
+        "seconds: "
+        + ", ".join(f"{k} {v:.3f}" for k, v in sec.items())
+        + f"; {pred.evaluations} structural evaluations"
+        + (" (" + ", ".join(f"{k} {v}" for k, v in pred.solves.items()) + ")" if pred.solves else "")
+        + _scene_solves(pred.scene_solves)
+        + f"; stopped: {pred.stop_reason}"
+    )
     if out_dir is not None:
         print(f"results in {out_dir}/")
 
@@ -147,5 +184,8 @@ def _scene_solves(counts: dict) -> str:
     if len(counts) < 2:
         return ""
     (first, n), *rest = counts.items()
-    return (f", the {first} scene solved at {n}, " + ", ".join(f"the {sc} scene at {m}" for sc, m in rest)
-            + " (each only where its margins could trip; a lump that passes the gap needs no solve)")
+    return (
+        f", the {first} scene solved at {n}, "
+        + ", ".join(f"the {sc} scene at {m}" for sc, m in rest)
+        + " (each only where its margins could trip; a lump that passes the gap needs no solve)"
+    )

@@ -23,17 +23,37 @@ from pathlib import Path
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     g = parser.add_argument_group("life as a distribution (docs/uncertainty.md)")
-    g.add_argument("--samples", type=int, default=None, metavar="N",
-                   help="quasi-Monte Carlo samples of the case's [uncertainty] (N >= 2)")
-    g.add_argument("--by", type=float, action="append", default=[], metavar="H",
-                   help="report the probability of failure by H operating hours since new (the clock of the "
-                        "inspection file's operating_hours; with --inspection, H minus the last inspection's "
-                        "hours remain) (repeatable)")
+    g.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        metavar="N",
+        help="quasi-Monte Carlo samples of the case's [uncertainty] (N >= 2)",
+    )
+    g.add_argument(
+        "--by",
+        type=float,
+        action="append",
+        default=[],
+        metavar="H",
+        help="report the probability of failure by H operating hours since new (the clock of the "
+        "inspection file's operating_hours; with --inspection, H minus the last inspection's "
+        "hours remain) (repeatable)",
+    )
     g.add_argument("--seed", type=int, default=0, help="seed of the scrambled Sobol' sample (default 0)")
-    g.add_argument("--sobol-samples", type=int, default=None, metavar="M",
-                   help="points of the Sobol'-index design (a power of 2; default N / (2 + geometry keys))")
-    g.add_argument("--executor", choices=("processes", "dask", "serial"), default="processes",
-                   help="where the lives run (default: a local process pool)")
+    g.add_argument(
+        "--sobol-samples",
+        type=int,
+        default=None,
+        metavar="M",
+        help="points of the Sobol'-index design (a power of 2; default N / (2 + geometry keys))",
+    )
+    g.add_argument(
+        "--executor",
+        choices=("processes", "dask", "serial"),
+        default="processes",
+        help="where the lives run (default: a local process pool)",
+    )
     g.add_argument("--workers", type=int, default=None, metavar="N", help="local workers (default: all cores)")
     g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="a Dask scheduler to run on")
     g.add_argument("--resume", action="store_true", help="continue the results store in --out")
@@ -49,18 +69,29 @@ def run(args: argparse.Namespace, case) -> int:
 
     check_options(args.samples, args.by, args.seed, args.sobol_samples)
     if args.model:
-        raise CaseError(f"--model = {args.model!r}: not with --samples; allowed: set the case's fem.* keys "
-                        "(--set fem.model=...) for every sample")
-    backend = Backend(kind="dask" if args.scheduler else args.executor, workers=args.workers,
-                      scheduler=args.scheduler)
+        raise CaseError(
+            f"--model = {args.model!r}: not with --samples; allowed: set the case's fem.* keys "
+            "(--set fem.model=...) for every sample"
+        )
+    backend = Backend(kind="dask" if args.scheduler else args.executor, workers=args.workers, scheduler=args.scheduler)
     default = Path("out") / f"{Path(args.case).stem}-samples"
     out = None if args.no_output else check_output_dir(default if args.out is None else args.out, "--out")
     work = Path(tempfile.mkdtemp(prefix="flightlife-samples-")) if out is None else out
     progress = not (args.quiet or args.json) and sys.stderr.isatty()
     try:
-        result = run_life_samples(args.case, args.overrides, samples=args.samples, inspection=args.inspection,
-                                  by=args.by, seed=args.seed, sobol_samples=args.sobol_samples, work_dir=work,
-                                  backend=backend, resume=args.resume, progress=progress)
+        result = run_life_samples(
+            args.case,
+            args.overrides,
+            samples=args.samples,
+            inspection=args.inspection,
+            by=args.by,
+            seed=args.seed,
+            sobol_samples=args.sobol_samples,
+            work_dir=work,
+            backend=backend,
+            resume=args.resume,
+            progress=progress,
+        )
         warn(result.warnings)
         if out is not None:
             (_write_update if result.data is not None else _write_distribution)(result, args, work)
@@ -86,8 +117,13 @@ def _write_distribution(result, args, work: Path) -> None:
     from ..report.outputs import json_text
 
     dist, body, name = result.dist, result.body, Path(args.case).stem
-    plots.life_cdf(dist.lives(), work / "life_cdf.png", nominal_h=dist.nominal.get("life_hours"),
-                   quantiles=dist.statistics.get("quantiles", {}), title=f"{name}: life of {dist.design.n} samples")
+    plots.life_cdf(
+        dist.lives(),
+        work / "life_cdf.png",
+        nominal_h=dist.nominal.get("life_hours"),
+        quantiles=dist.statistics.get("quantiles", {}),
+        title=f"{name}: life of {dist.design.n} samples",
+    )
     if dist.sensitivity:
         plots.sensitivity(dist.sensitivity, work / "sensitivity.png", f"{name}: what the life depends on")
     _samples_csv(work / "samples.csv", dist.design.keys, dist.design.a, dist.rows)
@@ -105,9 +141,14 @@ def _write_update(result, args, work: Path) -> None:
     body, data, rows, nominal = result.body, result.data, result.rows, result.nominal
     rem_h = np.array([np.inf if r.get("remaining_hours") is None else r["remaining_hours"] for r in rows])
     q = {k: {"hours": v} for k, v in body["remaining"]["remaining"].items()}
-    plots.life_cdf(rem_h, work / "remaining_cdf.png", nominal_h=nominal.get("remaining_hours"), quantiles=q,
-                   title=f"remaining life after {data.last.operating_hours:,.0f} h ({len(data.items)} inspections)",
-                   xlabel="remaining life after the latest inspection (h)")
+    plots.life_cdf(
+        rem_h,
+        work / "remaining_cdf.png",
+        nominal_h=nominal.get("remaining_hours"),
+        quantiles=q,
+        title=f"remaining life after {data.last.operating_hours:,.0f} h ({len(data.items)} inspections)",
+        xlabel="remaining life after the latest inspection (h)",
+    )
     (work / "uncertainty.json").write_text(json_text(body), encoding="utf-8")
     _trend(result.case, data, result.fit, body["plan"], work)
     samples_report(body, work)
@@ -125,8 +166,13 @@ def _trend(case, data, fit, plan: dict, work) -> None:
 
     fitted, insp = restart_inspection(case.deterministic(), fit, data.last)
     band = fit.sd_log if math.isfinite(fit.sd_log) else None
-    plot_trend(predict_life(fitted, inspection=insp), work / "trend.png", fitted, data.items,
-               {**plan, "rate_sd_ln": band, "rate_centre_ln": 0.0})
+    plot_trend(
+        predict_life(fitted, inspection=insp),
+        work / "trend.png",
+        fitted,
+        data.items,
+        {**plan, "rate_sd_ln": band, "rate_centre_ln": 0.0},
+    )
 
 
 def _print_plan(b: dict) -> None:
@@ -138,8 +184,9 @@ def _samples_csv(path: Path, keys, values, rows) -> None:
         w = csv.writer(f)
         w.writerow(["sample", *keys, "life_hours", "governing_criterion", "status"])
         for i, (v, r) in enumerate(zip(values, rows)):
-            w.writerow([i, *(f"{x:.10g}" for x in v), r.get("life_hours"), r.get("governing_criterion"),
-                        r.get("status")])
+            w.writerow(
+                [i, *(f"{x:.10g}" for x in v), r.get("life_hours"), r.get("governing_criterion"), r.get("status")]
+            )
 
 
 def _h(v) -> str:
@@ -148,15 +195,23 @@ def _h(v) -> str:
 
 def _print_distribution(b: dict) -> None:
     st, cost = b["statistics"], b["cost"]
-    print(f"life distribution of {b['samples']} samples (seed {b['seed']}; {len(b['uncertain'])} uncertain keys; "
-          f"{cost['lives_run']} lives run, {cost['lives_skipped']} resumed, {cost['samples_total']} samples "
-          f"incl. the Sobol' design; {cost['seconds']:.1f} s)")
+    print(
+        f"life distribution of {b['samples']} samples (seed {b['seed']}; {len(b['uncertain'])} uncertain keys; "
+        f"{cost['lives_run']} lives run, {cost['lives_skipped']} resumed, {cost['samples_total']} samples "
+        f"incl. the Sobol' design; {cost['seconds']:.1f} s)"
+    )
     print(f"deterministic life {_h(b['nominal_life_hours'])} ({b['nominal_governing']})")
     if "quantiles" in st:
-        print("  ".join(f"{k} {_h(q['hours'])} [{_h(q['ci95'][0])}, {_h(q['ci95'][1])}]"
-                        for k, q in st["quantiles"].items()) + "   (95 % order-statistic intervals)")
-        print(f"mean {_h(st['mean_capped'])} (capped at life.max_hours; {st['not_reached']} not reached); "
-              f"errors {st['n_error']}")
+        print(
+            "  ".join(
+                f"{k} {_h(q['hours'])} [{_h(q['ci95'][0])}, {_h(q['ci95'][1])}]" for k, q in st["quantiles"].items()
+            )
+            + "   (95 % order-statistic intervals)"
+        )
+        print(
+            f"mean {_h(st['mean_capped'])} (capped at life.max_hours; {st['not_reached']} not reached); "
+            f"errors {st['n_error']}"
+        )
         for h, p in st["p_fail_by"].items():
             lo, hi = st["p_fail_by_ci95"][h]
             print(f"P(fail by {float(h):,.0f} h) = {p:.3f} [{lo:.3f}, {hi:.3f}]")
@@ -165,29 +220,41 @@ def _print_distribution(b: dict) -> None:
     if b.get("sensitivity_skipped"):
         print(f"Sobol' indices skipped: {b['sensitivity_skipped']}")
     if s:
-        print(f"Sobol' indices of the life ({s['n']} points, {round(100 * s['level'])} % bootstrap CI; "
-              f"sum of first order {s['sum_first']:.3f}):")
+        print(
+            f"Sobol' indices of the life ({s['n']} points, {round(100 * s['level'])} % bootstrap CI; "
+            f"sum of first order {s['sum_first']:.3f}):"
+        )
         for k, v in s["indices"].items():
-            print(f"  {k:28s} first {v['first']:6.3f} [{v['first_ci'][0]:6.3f}, {v['first_ci'][1]:6.3f}]  "
-                  f"total {v['total']:6.3f} [{v['total_ci'][0]:6.3f}, {v['total_ci'][1]:6.3f}]")
+            print(
+                f"  {k:28s} first {v['first']:6.3f} [{v['first_ci'][0]:6.3f}, {v['first_ci'][1]:6.3f}]  "
+                f"total {v['total']:6.3f} [{v['total_ci'][0]:6.3f}, {v['total_ci'][1]:6.3f}]"
+            )
 
 
 def _print_update(b: dict) -> None:
     m = len(b["inspections_hours"])
-    print(f"posterior from {m} inspection{'s' if m != 1 else ''} at "
-          f"{', '.join(f'{h:g}' for h in b['inspections_hours'])} h (gauge sigma {b['gauge_sigma_m'] * 1e3:g} mm; "
-          f"importance sample of {b.get('posterior_points', '?')} points, effective sample size "
-          f"{b['posterior_ess']:.0f}; the remaining life from {b['remaining']['n']} posterior draws)")
+    print(
+        f"posterior from {m} inspection{'s' if m != 1 else ''} at "
+        f"{', '.join(f'{h:g}' for h in b['inspections_hours'])} h (gauge sigma {b['gauge_sigma_m'] * 1e3:g} mm; "
+        f"importance sample of {b.get('posterior_points', '?')} points, effective sample size "
+        f"{b['posterior_ess']:.0f}; the remaining life from {b['remaining']['n']} posterior draws)"
+    )
     for k, v in b["posterior"].items():
         pr, po = v["prior"], v["posterior"]
-        print(f"  {k:28s} prior P50 {pr['P50']:.4g} [{pr['P5']:.4g}, {pr['P95']:.4g}]  ->  "
-              f"posterior P50 {po['P50']:.4g} [{po['P5']:.4g}, {po['P95']:.4g}]")
+        print(
+            f"  {k:28s} prior P50 {pr['P50']:.4g} [{pr['P5']:.4g}, {pr['P95']:.4g}]  ->  "
+            f"posterior P50 {po['P50']:.4g} [{po['P5']:.4g}, {po['P95']:.4g}]"
+        )
     r = b["remaining"]
     q = r.get("remaining", {})
-    print(f"remaining life after {b['inspections_hours'][-1]:g} h: P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, "
-          f"P95 {_h(q.get('P95'))}  (nominal inputs: {_h(b['nominal_remaining_hours'])}; "
-          f"{r['cost']['lives_run']} lives run)")
+    print(
+        f"remaining life after {b['inspections_hours'][-1]:g} h: P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, "
+        f"P95 {_h(q.get('P95'))}  (nominal inputs: {_h(b['nominal_remaining_hours'])}; "
+        f"{r['cost']['lives_run']} lives run)"
+    )
     last = b["inspections_hours"][-1]
     for h, p in r.get("p_fail_by", {}).items():  # --by counts operating hours since new (issue 23)
-        print(f"P(fail by {float(h):,.0f} h of operation since new, {max(0.0, float(h) - last):,.0f} h after the "
-              f"last inspection) = {p:.3f}")
+        print(
+            f"P(fail by {float(h):,.0f} h of operation since new, {max(0.0, float(h) - last):,.0f} h after the "
+            f"last inspection) = {p:.3f}"
+        )

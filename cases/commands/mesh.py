@@ -61,10 +61,14 @@ def run(args: argparse.Namespace) -> int:
         print_json(summary)
     else:
         basis = "normal to the face" if summary["thickness_basis"] == "normal" else "axial"
-        print(f"{summary['kind']} mesh, {summary['extent_deg']:g} deg: {summary['elements']} elements, "
-              f"{summary['nodes']} nodes (thickness {basis})")
+        print(
+            f"{summary['kind']} mesh, {summary['extent_deg']:g} deg: {summary['elements']} elements, "
+            f"{summary['nodes']} nodes (thickness {basis})"
+        )
         print(f"volume {summary['volume_m3']:.6e} m^3, carrying face {summary['carrying_area_m2']:.6e} m^2")
-        print(f"min scaled Jacobian {summary['min_scaled_jacobian']:.4f}, "
-              f"max aspect ratio {summary['max_aspect_ratio']:.3g}")
+        print(
+            f"min scaled Jacobian {summary['min_scaled_jacobian']:.4f}, "
+            f"max aspect ratio {summary['max_aspect_ratio']:.3g}"
+        )
         print(f"wrote {out}")
     return 0

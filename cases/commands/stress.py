@@ -27,17 +27,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from .. import scenes
 
     add_case_arguments(parser)
-    parser.add_argument("--model", default=None, metavar="MODEL",
-                        help="sector | turn | turns:N | plate (default: fem.model of the case)")
-    parser.add_argument("--element", default=None, choices=("HexS2", "Hex2", "TetP2", "TetP1"),
-                        help="finite element (default: fem.element; TetP1 is refused, it locks)")
+    parser.add_argument(
+        "--model",
+        default=None,
+        metavar="MODEL",
+        help="sector | turn | turns:N | plate (default: fem.model of the case)",
+    )
+    parser.add_argument(
+        "--element",
+        default=None,
+        choices=("HexS2", "Hex2", "TetP2", "TetP1"),
+        help="finite element (default: fem.element; TetP1 is refused, it locks)",
+    )
     parser.add_argument("--json", action="store_true", help="print a JSON summary")
-    parser.add_argument("--out", default=None, metavar="FILE.vtu",
-                        help="write the mesh with displacement and stresses (.vtu, .xdmf, .msh)")
-    parser.add_argument("--inp", default=None, metavar="FILE.inp",
-                        help="write a CalculiX/Abaqus input deck of the model")
-    parser.add_argument("--scene", default=scenes.primary().name, choices=scenes.names(),
-                        help="; ".join(f"{s.name}: {s.help}" for s in scenes.registered()))
+    parser.add_argument(
+        "--out",
+        default=None,
+        metavar="FILE.vtu",
+        help="write the mesh with displacement and stresses (.vtu, .xdmf, .msh)",
+    )
+    parser.add_argument(
+        "--inp", default=None, metavar="FILE.inp", help="write a CalculiX/Abaqus input deck of the model"
+    )
+    parser.add_argument(
+        "--scene",
+        default=scenes.primary().name,
+        choices=scenes.names(),
+        help="; ".join(f"{s.name}: {s.help}" for s in scenes.registered()),
+    )
 
 
 def run(args: argparse.Namespace) -> int:

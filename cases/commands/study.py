@@ -25,10 +25,18 @@ HELP = "speed against accuracy of the structural model ladder (study.csv, study.
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_case_arguments(parser)
     parser.add_argument("--out", default=None, metavar="DIR", help="output folder (default: out/study-<case name>)")
-    parser.add_argument("--quick", action="store_true",
-                        help="the CI ladder: 3 mesh levels, fewer turns, life only where cheap (under a minute)")
-    parser.add_argument("--target", type=float, default=None, metavar="REL",
-                        help="accuracy target of the automatic choice marked (default: accuracy.target or 0.01)")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="the CI ladder: 3 mesh levels, fewer turns, life only where cheap (under a minute)",
+    )
+    parser.add_argument(
+        "--target",
+        type=float,
+        default=None,
+        metavar="REL",
+        help="accuracy target of the automatic choice marked (default: accuracy.target or 0.01)",
+    )
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
 
 
@@ -40,8 +48,7 @@ def run(args: argparse.Namespace) -> int:
     case = case_from_args(args)
     if args.target is not None and not 0.0 < args.target <= 0.5:
         raise CaseError(f"--target = {args.target!r}: allowed (0, 0.5]")
-    out_dir = check_output_dir(Path("out") / f"study-{Path(args.case).stem}" if args.out is None else args.out,
-                               "--out")
+    out_dir = check_output_dir(Path("out") / f"study-{Path(args.case).stem}" if args.out is None else args.out, "--out")
     log = None if args.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     res = run_study(case, quick=args.quick, target=args.target, log=log)
     body = summary(res)
@@ -49,9 +56,11 @@ def run(args: argparse.Namespace) -> int:
         write_csv(res, d / "study.csv")
         plot(res, d / "study.png")
         (d / "study.json").write_text(json_text(body), encoding="utf-8")
-    print(f"automatic choice at target {res.target:g}: {body['chosen']} (error {body['chosen_error']:.3g}, "
-          f"{body['chosen_wall_s'] * 1e3:.1f} ms per evaluation, "
-          f"{'on' if body['chosen_on_front'] else 'NOT on'} the Pareto front)")
+    print(
+        f"automatic choice at target {res.target:g}: {body['chosen']} (error {body['chosen_error']:.3g}, "
+        f"{body['chosen_wall_s'] * 1e3:.1f} ms per evaluation, "
+        f"{'on' if body['chosen_on_front'] else 'NOT on'} the Pareto front)"
+    )
     print("Pareto front: " + ", ".join(body["front"]))
     print(f"{len(res.points)} points in {res.seconds:.1f} s; results in {out_dir}/")
     return 0

@@ -12,9 +12,11 @@ HELP = "run a sweep of designs (grid, list or Latin hypercube) on all cores or a
 #: exit status when the run finished but some designs failed (their rows say why)
 EXIT_DESIGNS_FAILED = 3
 
-EPILOG = ("exit status: 0 every design ran; 2 bad input (one line on stderr, nothing run); "
-          f"{EXIT_DESIGNS_FAILED} some designs failed (the count is printed, also with -q; their rows in "
-          "results.sqlite hold the error; --resume --retry-errors runs them again); 130 interrupted.")
+EPILOG = (
+    "exit status: 0 every design ran; 2 bad input (one line on stderr, nothing run); "
+    f"{EXIT_DESIGNS_FAILED} some designs failed (the count is printed, also with -q; their rows in "
+    "results.sqlite hold the error; --resume --retry-errors runs them again); 130 interrupted."
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -23,34 +25,67 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument("sweep", metavar="SWEEP", help="sweep file (.toml), e.g. cases/sweep_design_check.toml")
     parser.add_argument(
-        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-        help="override a key of the base case for every design, e.g. --set operation.fill=0.6 (repeatable)")
-    parser.add_argument("--max-designs", type=int, default=DEFAULT_MAX_DESIGNS, metavar="N",
-                        help=f"refuse a sweep of more designs, before building any (default {DEFAULT_MAX_DESIGNS:,})")
-    parser.add_argument("--out", default=None, metavar="DIR",
-                        help="results folder: DIR/results.sqlite, results.csv and the PNG plots; with [requirements] "
-                             "also ranked.csv, design_check.json, design_check.png (required unless --dry-run)")
-    parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="local worker processes (default: all cores)")
-    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                        help="run on this Dask scheduler instead of local workers")
-    parser.add_argument("--executor", choices=("dask", "processes", "serial"), default=None,
-                        help="processes: a local process pool (default); dask: a Dask LocalCluster, or "
-                             "--scheduler (the default with --scheduler); serial: this process, one design "
-                             "after the other")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue the store in DIR: skip designs already done")
-    parser.add_argument("--retry-errors", action="store_true",
-                        help="with --resume: run the designs that errored again")
-    parser.add_argument("--runner", default=None, metavar="MODULE:FUNCTION",
-                        help="function Case -> row (default: cases.life:run_design)")
-    parser.add_argument("--map", default=None, metavar="KEY1,KEY2",
-                        help="the two swept keys of the life heat map (default: the first two)")
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a key of the base case for every design, e.g. --set operation.fill=0.6 (repeatable)",
+    )
+    parser.add_argument(
+        "--max-designs",
+        type=int,
+        default=DEFAULT_MAX_DESIGNS,
+        metavar="N",
+        help=f"refuse a sweep of more designs, before building any (default {DEFAULT_MAX_DESIGNS:,})",
+    )
+    parser.add_argument(
+        "--out",
+        default=None,
+        metavar="DIR",
+        help="results folder: DIR/results.sqlite, results.csv and the PNG plots; with [requirements] "
+        "also ranked.csv, design_check.json, design_check.png (required unless --dry-run)",
+    )
+    parser.add_argument(
+        "--workers", type=int, default=None, metavar="N", help="local worker processes (default: all cores)"
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:PORT",
+        help="run on this Dask scheduler instead of local workers",
+    )
+    parser.add_argument(
+        "--executor",
+        choices=("dask", "processes", "serial"),
+        default=None,
+        help="processes: a local process pool (default); dask: a Dask LocalCluster, or "
+        "--scheduler (the default with --scheduler); serial: this process, one design "
+        "after the other",
+    )
+    parser.add_argument("--resume", action="store_true", help="continue the store in DIR: skip designs already done")
+    parser.add_argument("--retry-errors", action="store_true", help="with --resume: run the designs that errored again")
+    parser.add_argument(
+        "--runner",
+        default=None,
+        metavar="MODULE:FUNCTION",
+        help="function Case -> row (default: cases.life:run_design)",
+    )
+    parser.add_argument(
+        "--map",
+        default=None,
+        metavar="KEY1,KEY2",
+        help="the two swept keys of the life heat map (default: the first two)",
+    )
     parser.add_argument("--no-plots", action="store_true", help="write the store only")
-    parser.add_argument("--dry-run", action="store_true",
-                        help="validate the sweep and list its designs; run nothing")
-    parser.add_argument("--connect-timeout-s", type=float, default=5.0, metavar="S",
-                        help="give up on --scheduler after this many seconds (default 5)")
+    parser.add_argument("--dry-run", action="store_true", help="validate the sweep and list its designs; run nothing")
+    parser.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on --scheduler after this many seconds (default 5)",
+    )
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
 
@@ -64,8 +99,9 @@ def run(args: argparse.Namespace) -> int:
         raise CaseError(f"--max-designs = {args.max_designs!r}: allowed a whole number >= 1")
     # local sweeps default to the process pool (docs/sweep.md: measured faster than a LocalCluster)
     executor = args.executor or ("dask" if args.scheduler else "processes")
-    backend = Backend(kind=executor, workers=args.workers, scheduler=args.scheduler,
-                      connect_timeout_s=args.connect_timeout_s)
+    backend = Backend(
+        kind=executor, workers=args.workers, scheduler=args.scheduler, connect_timeout_s=args.connect_timeout_s
+    )
     sweep = load_sweep(args.sweep, args.overrides, max_designs=args.max_designs, workers=backend.n_workers)
     if args.dry_run:
         return _dry_run(args, sweep, backend)
@@ -76,8 +112,15 @@ def run(args: argparse.Namespace) -> int:
     if args.retry_errors and not args.resume:
         raise CaseError("--retry-errors: allowed only with --resume")
     with _term_as_interrupt():
-        result = run_sweep(sweep, args.out, backend=backend, runner=args.runner or DEFAULT_RUNNER,
-                           resume=args.resume, retry_errors=args.retry_errors, progress=not args.quiet)
+        result = run_sweep(
+            sweep,
+            args.out,
+            backend=backend,
+            runner=args.runner or DEFAULT_RUNNER,
+            resume=args.resume,
+            retry_errors=args.retry_errors,
+            progress=not args.quiet,
+        )
     from ..report.design_check import write_results_csv
     from ..sweep.store import read_results
 
@@ -101,12 +144,18 @@ def run(args: argparse.Namespace) -> int:
     sweep_report(args.out, sweep, df, written, report_lines(dc, reqs, sweep.swept_keys) if reqs is not None else None)
     if not args.quiet:
         rate = f"{result.designs_per_s:.3g} designs/s" if result.n_run else "nothing to run"
-        print(f"{result.n_designs} designs: {result.n_run} run ({result.n_ok} ok, {result.n_error} errors), "
-              f"{result.n_skipped} already done; {result.wall_s:.1f} s, {rate}; "
-              f"store {result.store_path}; {len(written)} plots", file=sys.stderr)
+        print(
+            f"{result.n_designs} designs: {result.n_run} run ({result.n_ok} ok, {result.n_error} errors), "
+            f"{result.n_skipped} already done; {result.wall_s:.1f} s, {rate}; "
+            f"store {result.store_path}; {len(written)} plots",
+            file=sys.stderr,
+        )
     if result.n_failed:  # also with -q: a batch must not look clean when it is not
-        print(f"flightlife sweep: {result.n_failed} of {result.n_designs} designs failed (status 'error' in "
-              f"{result.store_path}; --resume --retry-errors runs them again)", file=sys.stderr)
+        print(
+            f"flightlife sweep: {result.n_failed} of {result.n_designs} designs failed (status 'error' in "
+            f"{result.store_path}; --resume --retry-errors runs them again)",
+            file=sys.stderr,
+        )
         return EXIT_DESIGNS_FAILED
     return 0
 
@@ -119,9 +168,11 @@ def _dry_run(args, sweep, backend) -> int:
     for d in sweep.designs:
         label = f" [{d.label}]" if d.label else ""
         print(f"{d.design_id}{label} " + " ".join(f"{k}={v!r}" for k, v in d.overrides))
-    print(f"{len(sweep.designs)} designs; swept: {', '.join(sweep.swept_keys) or '-'}; if run: "
-          f"{describe(len(sweep.designs), backend.n_workers, args.runner in (None, DEFAULT_RUNNER), [d.case for d in sweep.designs])}",
-          file=sys.stderr)
+    print(
+        f"{len(sweep.designs)} designs; swept: {', '.join(sweep.swept_keys) or '-'}; if run: "
+        f"{describe(len(sweep.designs), backend.n_workers, args.runner in (None, DEFAULT_RUNNER), [d.case for d in sweep.designs])}",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -133,8 +184,9 @@ def _map_keys(args, sweep) -> tuple[str, ...] | None:
         return None
     keys = tuple(s.strip() for s in args.map.split(","))
     if len(keys) != 2 or any(k not in sweep.swept_keys for k in keys):
-        raise CaseError(f"--map = {args.map!r}: allowed two swept keys KEY1,KEY2 of "
-                        f"{', '.join(sweep.swept_keys) or '(none)'}")
+        raise CaseError(
+            f"--map = {args.map!r}: allowed two swept keys KEY1,KEY2 of {', '.join(sweep.swept_keys) or '(none)'}"
+        )
     return keys
 
 

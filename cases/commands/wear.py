@@ -28,8 +28,13 @@ SECONDS_PER_HOUR = 3600.0
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_case_arguments(parser)
-    parser.add_argument("--points", type=int, default=17, metavar="N",
-                        help="radial stations in the profile, r_i to r_a (default 17; 2-10001)")
+    parser.add_argument(
+        "--points",
+        type=int,
+        default=17,
+        metavar="N",
+        help="radial stations in the profile, r_i to r_a (default 17; 2-10001)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
 
 
@@ -44,15 +49,19 @@ def summary(case, points: int = 17) -> dict:
     h = wear.depth_rate(r, f, b, op, wc.archard, kin)
     avg = wear.average_rates(f, b, op, wc.archard, kin)
     omega = op.omega_rad_per_s
-    surface = (wear.ring_bulk_omega(f, b, op, kin)[0] if kin.bulk_rotation == "ring" else omega)
+    surface = wear.ring_bulk_omega(f, b, op, kin)[0] if kin.bulk_rotation == "ring" else omega
     out = {
         "case": case.source,
         "speed_rpm": op.speed_rpm,
         "fill": op.fill,
         "pitch_m": f.pitch_m,
-        "model": {"helix_angle": kin.helix_angle, "bulk_rotation": kin.bulk_rotation,
-                  "free_surface": kin.free_surface, "shell_pressure": kin.shell_pressure,
-                  "fluctuation": kin.fluctuation},
+        "model": {
+            "helix_angle": kin.helix_angle,
+            "bulk_rotation": kin.bulk_rotation,
+            "free_surface": kin.free_surface,
+            "shell_pressure": kin.shell_pressure,
+            "fluctuation": kin.fluctuation,
+        },
         "fill_case": wear.fill_case(f, op.fill, surface),
         "fill_parameter_q": wear.fill_parameter(surface, f),
         "critical_rpm_outer": float(wear.critical_speed_rpm(np.array([f.outer_radius_m]), f, b, kin)[0]),
@@ -77,13 +86,15 @@ def summary(case, points: int = 17) -> dict:
         out["critical_rpm_ring"] = wear.ring_critical_rpm(f, b, op.fill, kin)
         out["bulk_speed_ratio"] = ring / omega if omega > 0 else 1.0
         out["sliding_from_radius_m"] = f.inner_radius_m if lifting else f.outer_radius_m
-    out["fluctuation_speed_m_per_s"] = (wear.fluctuation_speed(f, b, omega) if kin.fluctuation == "shear" else 0.0)
+    out["fluctuation_speed_m_per_s"] = wear.fluctuation_speed(f, b, omega) if kin.fluctuation == "shear" else 0.0
     out["duty"] = _duty(wc, r)
     out.update(_wear_through(case))
     out["drive"] = drive_summary(case)
-    out["hardfacing"] = ({"thickness_m": wc.layers.hardfacing.thickness_m,
-                          "hardness_pa": wc.layers.hardfacing.hardness_pa}
-                         if wc.layers.hardfacing is not None else None)
+    out["hardfacing"] = (
+        {"thickness_m": wc.layers.hardfacing.thickness_m, "hardness_pa": wc.layers.hardfacing.hardness_pa}
+        if wc.layers.hardfacing is not None
+        else None
+    )
     return out
 
 
@@ -92,8 +103,9 @@ def _duty(wc, r) -> dict:
     f, b, kin = wc.flight, wc.bulk, wc.kinematics
     davg = wear.average_rates(f, b, wc.duty, wc.archard, kin)
     return {
-        "points": [{"speed_rpm": p.speed_rpm, "fill": p.fill, "share": s}
-                   for p, s in zip(wc.duty.points, wc.duty.shares)],
+        "points": [
+            {"speed_rpm": p.speed_rpm, "fill": p.fill, "share": s} for p, s in zip(wc.duty.points, wc.duty.shares)
+        ],
         "wear_rate_avg_m_per_s": davg.area_weighted_m_per_s,
         "wear_rate_line1_m_per_s": davg.line1_m_per_s,
         "depth_rate_m_per_s": wear.depth_rate(r, f, b, wc.duty, wc.archard, kin),
@@ -106,8 +118,11 @@ def _wear_through(case) -> dict:
     grid = np.linspace(f.inner_radius_m, f.outer_radius_m, 161)
     model, state = adapters.wear_setup(case, grid)
     life = model.time_to_thickness(state, 0.0)
-    return {"thickness_basis": state.thickness_basis,  # how flight.thickness_m and the hardfacing are read
-            "wear_through_s": life, "wear_through_h": life / SECONDS_PER_HOUR}
+    return {
+        "thickness_basis": state.thickness_basis,  # how flight.thickness_m and the hardfacing are read
+        "wear_through_s": life,
+        "wear_through_h": life / SECONDS_PER_HOUR,
+    }
 
 
 def drive_summary(case) -> dict:
@@ -119,22 +134,26 @@ def drive_summary(case) -> dict:
 
 def drive_line(d: dict) -> str:
     """One line: operating torque and drive power at the flight, and the torque limit."""
-    return (f"operating torque {d['operating_torque_nm']:.4g} N m over {d['turns']:.4g} turns "
-            f"({d['torque_per_turn_nm']:.4g} N m per turn: pressure {d['pressure_torque_per_turn_nm']:.4g}, "
-            f"friction {d['friction_torque_per_turn_nm']:.4g}), drive power {d['power_kw']:.4g} kW at "
-            f"{d['speed_rpm']:g} rpm (at the flight, no losses); torque limit {d['torque_limit_nm']:.4g} N m "
-            f"({d['torque_limit_source']})")
+    return (
+        f"operating torque {d['operating_torque_nm']:.4g} N m over {d['turns']:.4g} turns "
+        f"({d['torque_per_turn_nm']:.4g} N m per turn: pressure {d['pressure_torque_per_turn_nm']:.4g}, "
+        f"friction {d['friction_torque_per_turn_nm']:.4g}), drive power {d['power_kw']:.4g} kW at "
+        f"{d['speed_rpm']:g} rpm (at the flight, no losses); torque limit {d['torque_limit_nm']:.4g} N m "
+        f"({d['torque_limit_source']})"
+    )
 
 
 def standard_line(d: dict) -> str:
     """One line: the mass flow, DIN 15262 / CEMA's power for it and the ratio; the bulk's balance."""
     b = d.get("bulk_balance") or {}
-    return (f"mass flow {d['mass_flow_t_per_h']:.4g} t/h; DIN 15262 / CEMA for it {d['din15262_power_kw']:.4g} kW "
-            f"(lambda {d['din15262_progress_resistance']:g}, L = H; no no-load power, no efficiency): model / "
-            f"standard {d['power_ratio_to_din15262']:.3g}, equivalent lambda {d['equivalent_progress_resistance']:.3g}; "
-            f"bulk balance ({b.get('pressure_model')}): flight support / weight {b.get('support_ratio', float('nan')):.4g}, "
-            f"axial residual {b.get('axial_residual', float('nan')):+.2e}, moment residual "
-            f"{b.get('moment_residual', float('nan')):+.2e}")
+    return (
+        f"mass flow {d['mass_flow_t_per_h']:.4g} t/h; DIN 15262 / CEMA for it {d['din15262_power_kw']:.4g} kW "
+        f"(lambda {d['din15262_progress_resistance']:g}, L = H; no no-load power, no efficiency): model / "
+        f"standard {d['power_ratio_to_din15262']:.3g}, equivalent lambda {d['equivalent_progress_resistance']:.3g}; "
+        f"bulk balance ({b.get('pressure_model')}): flight support / weight {b.get('support_ratio', float('nan')):.4g}, "
+        f"axial residual {b.get('axial_residual', float('nan')):+.2e}, moment residual "
+        f"{b.get('moment_residual', float('nan')):+.2e}"
+    )
 
 
 def _fmt_time(s: float) -> str:
@@ -148,39 +167,57 @@ def print_table(out: dict) -> None:
     print(f"flightlife wear: {out['case']}")
     print(f"  operating point: {out['speed_rpm']:g} rpm, fill {out['fill']:g}, pitch {out['pitch_m'] * 1000:g} mm")
     m = out["model"]
-    print(f"  model: helix angle {m['helix_angle']}, bulk rotation {m['bulk_rotation']}, "
-          f"free surface {m['free_surface']}" + (f", shell pressure {m['shell_pressure']}"
-                                                 if m["bulk_rotation"] == "ring" else "")
-          + (f", granular fluctuations sigma = {out['fluctuation_speed_m_per_s']:.3g} m/s"
-             if m["fluctuation"] == "shear" else ", no fluctuations"))
+    print(
+        f"  model: helix angle {m['helix_angle']}, bulk rotation {m['bulk_rotation']}, "
+        f"free surface {m['free_surface']}"
+        + (f", shell pressure {m['shell_pressure']}" if m["bulk_rotation"] == "ring" else "")
+        + (
+            f", granular fluctuations sigma = {out['fluctuation_speed_m_per_s']:.3g} m/s"
+            if m["fluctuation"] == "shear"
+            else ", no fluctuations"
+        )
+    )
     print(f"  fill case {out['fill_case']} (corrected Table 1; q = {out['fill_parameter_q']:.4g})")
-    print(f"  critical speed (single particle): {out['critical_rpm_outer']:.1f} rpm at r_a, "
-          f"{out['critical_rpm_inner']:.1f} rpm at r_i")
+    print(
+        f"  critical speed (single particle): {out['critical_rpm_outer']:.1f} rpm at r_a, "
+        f"{out['critical_rpm_inner']:.1f} rpm at r_i"
+    )
     if "critical_rpm_ring" in out:
-        print(f"  critical speed (ring model): {out['critical_rpm_ring']:.1f} rpm; "
-              f"bulk turns at {out['bulk_speed_ratio']:.3f} of the screw speed")
+        print(
+            f"  critical speed (ring model): {out['critical_rpm_ring']:.1f} rpm; "
+            f"bulk turns at {out['bulk_speed_ratio']:.3f} of the screw speed"
+        )
     rs = out["sliding_from_radius_m"]
     ra = p["r_m"][-1]
-    print("  sliding: " + ("none (below the critical speed everywhere)" if rs >= ra
-                           else f"r > {rs * 1000:.1f} mm"))
+    print("  sliding: " + ("none (below the critical speed everywhere)" if rs >= ra else f"r > {rs * 1000:.1f} mm"))
     print()
-    print(f"  {'r [mm]':>7} {'k [mm]':>8} {'p_n [Pa]':>10} {'shear [Pa]':>11} {'v_slide [m/s]':>14} "
-          f"{'hdot [m/s]':>11}  regime")
+    print(
+        f"  {'r [mm]':>7} {'k [mm]':>8} {'p_n [Pa]':>10} {'shear [Pa]':>11} {'v_slide [m/s]':>14} "
+        f"{'hdot [m/s]':>11}  regime"
+    )
     for i in range(len(p["r_m"])):
-        print(f"  {p['r_m'][i] * 1000:7.2f} {p['fill_height_m'][i] * 1000:8.2f} {p['pressure_pa'][i]:10.1f} "
-              f"{p['shear_pa'][i]:11.1f} {p['sliding_speed_m_per_s'][i]:14.4f} {p['depth_rate_m_per_s'][i]:11.3e}  "
-              f"{p['regime'][i]}")
+        print(
+            f"  {p['r_m'][i] * 1000:7.2f} {p['fill_height_m'][i] * 1000:8.2f} {p['pressure_pa'][i]:10.1f} "
+            f"{p['shear_pa'][i]:11.1f} {p['sliding_speed_m_per_s'][i]:14.4f} {p['depth_rate_m_per_s'][i]:11.3e}  "
+            f"{p['regime'][i]}"
+        )
     print()
     yr = 8760 * SECONDS_PER_HOUR * 1000
-    print(f"  average depth rate, area weighted over one pitch: {out['wear_rate_avg_m_per_s']:.4e} m/s "
-          f"({out['wear_rate_avg_m_per_s'] * yr:.3g} mm per 8760 h)")
-    print(f"  average depth rate, radial Line-1 mean:            {out['wear_rate_line1_m_per_s']:.4e} m/s "
-          f"({out['wear_rate_line1_m_per_s'] * yr:.3g} mm per 8760 h)")
+    print(
+        f"  average depth rate, area weighted over one pitch: {out['wear_rate_avg_m_per_s']:.4e} m/s "
+        f"({out['wear_rate_avg_m_per_s'] * yr:.3g} mm per 8760 h)"
+    )
+    print(
+        f"  average depth rate, radial Line-1 mean:            {out['wear_rate_line1_m_per_s']:.4e} m/s "
+        f"({out['wear_rate_line1_m_per_s'] * yr:.3g} mm per 8760 h)"
+    )
     d = out["duty"]
     if len(d["points"]) > 1:
         pts = ", ".join(f"{x['speed_rpm']:g} rpm / {x['fill']:g} x {x['share']:g}" for x in d["points"])
-        print(f"  duty schedule ({pts}): area weighted {d['wear_rate_avg_m_per_s']:.4e} m/s, "
-              f"Line-1 {d['wear_rate_line1_m_per_s']:.4e} m/s")
+        print(
+            f"  duty schedule ({pts}): area weighted {d['wear_rate_avg_m_per_s']:.4e} m/s, "
+            f"Line-1 {d['wear_rate_line1_m_per_s']:.4e} m/s"
+        )
     hf = out["hardfacing"]
     extra = f" (hardfacing {hf['thickness_m'] * 1000:g} mm at {hf['hardness_pa']:.3g} Pa)" if hf else ""
     basis = "sheet, normal to the face" if out["thickness_basis"] == "normal" else "axial thickness"

@@ -46,8 +46,11 @@ class LifeResult:
         pred = self.prediction
         if self.model_error_skipped is not None:
             gov = pred.governing_criterion or ""
-            return {"model": self.choice.label, "skipped": self.model_error_skipped,
-                    "life_relative_error": None if not _primary_criterion(gov) else 0.0}
+            return {
+                "model": self.choice.label,
+                "skipped": self.model_error_skipped,
+                "life_relative_error": None if not _primary_criterion(gov) else 0.0,
+            }
         return {**self.model_error.summary(), "life_relative_error": life_error(pred, self.model_error)}
 
     def extra(self) -> dict:
@@ -92,9 +95,15 @@ def as_case(case: str | Path | Case, overrides: Mapping[str, Any] | Iterable[str
     return load_case(case, texts), texts
 
 
-def run_life(case: str | Path | Case, overrides: Mapping[str, Any] | Iterable[str] | None = None, *,
-             inspection: str | Path | None = None, model: str | None = None, keep_fields: bool = False,
-             progress: bool = False) -> LifeResult:
+def run_life(
+    case: str | Path | Case,
+    overrides: Mapping[str, Any] | Iterable[str] | None = None,
+    *,
+    inspection: str | Path | None = None,
+    model: str | None = None,
+    keep_fields: bool = False,
+    progress: bool = False,
+) -> LifeResult:
     """The life of ``case`` (a path or a loaded case) with ``overrides``, as ``flightlife life`` answers it.
 
     ``inspection``: a gauge-reading file (``--inspection``): the life restarts from the model's state at
@@ -118,8 +127,13 @@ def run_life(case: str | Path | Case, overrides: Mapping[str, Any] | Iterable[st
     pinned = ModelChoice.from_case(case, model=model) if model else None
     choice, model_error = choose(case, pinned)  # an estimate already when accuracy.target chose the model
     run_case = restart.case if restart is not None else case
-    pred = predict_life(run_case, inspection=restart.inspection if restart is not None else None, choice=choice,
-                        keep_fields=keep_fields, progress=progress)
+    pred = predict_life(
+        run_case,
+        inspection=restart.inspection if restart is not None else None,
+        choice=choice,
+        keep_fields=keep_fields,
+        progress=progress,
+    )
     skipped = None
     if model_error is None:  # a model the case pins: estimate its error only where the life depends on it
         skipped = estimate_skipped(pred)
@@ -129,20 +143,40 @@ def run_life(case: str | Path | Case, overrides: Mapping[str, Any] | Iterable[st
             model_error = choose_estimated(case, choice)
     requirements = design_check(case, pred, restart is not None, choice)  # issue 25: [requirements]
     plan = life_plan(case, pred, restart)  # issue 23: the replace-by hour at plan.risk, the next inspection
-    warnings = [*(restart.warnings if restart is not None else ()), *comfort.case_warnings(case),
-                *comfort.stress_warnings(case, _stresses(pred)),
-                *(comfort.model_error_warnings(model_error) if model_error is not None else [])]
-    inputs = {"case_file": case.source if isinstance(case, Case) else str(case), "overrides": texts,
-              "inspection": str(inspection) if inspection else None}
-    return LifeResult(prediction=pred, case=case, run_case=run_case, choice=choice, model_error=model_error,
-                      model_error_skipped=skipped, drive=drive, restart=restart, requirements=requirements,
-                      plan=plan, warnings=tuple(warnings), inputs=inputs)
+    warnings = [
+        *(restart.warnings if restart is not None else ()),
+        *comfort.case_warnings(case),
+        *comfort.stress_warnings(case, _stresses(pred)),
+        *(comfort.model_error_warnings(model_error) if model_error is not None else []),
+    ]
+    inputs = {
+        "case_file": case.source if isinstance(case, Case) else str(case),
+        "overrides": texts,
+        "inspection": str(inspection) if inspection else None,
+    }
+    return LifeResult(
+        prediction=pred,
+        case=case,
+        run_case=run_case,
+        choice=choice,
+        model_error=model_error,
+        model_error_skipped=skipped,
+        drive=drive,
+        restart=restart,
+        requirements=requirements,
+        plan=plan,
+        warnings=tuple(warnings),
+        inputs=inputs,
+    )
 
 
 def _stresses(pred: LifePrediction) -> dict:
-    return {"weld stress": max(s.weld_stress_pa for s in pred.history),
-            "peak stress away from the weld": max((s.peak_away_from_weld_pa for s in pred.history
-                                                   if math.isfinite(s.peak_away_from_weld_pa)), default=None)}
+    return {
+        "weld stress": max(s.weld_stress_pa for s in pred.history),
+        "peak stress away from the weld": max(
+            (s.peak_away_from_weld_pa for s in pred.history if math.isfinite(s.peak_away_from_weld_pa)), default=None
+        ),
+    }
 
 
 def drive_summary(case: Case) -> dict | None:
@@ -173,11 +207,15 @@ def estimate_skipped(pred: LifePrediction) -> str | None:
     if gov is None or gov in STRUCTURAL:
         return None
     if not _primary_criterion(gov):
-        return (f"the life is governed by {gov}, a criterion of the {scenes.scene_of(gov)} scene: the operating "
-                f"model's estimate does not apply to it, and the {scenes.scene_of(gov)} model's own error is not "
-                "estimated per run (its convergence over three levels: docs/fem.md, \"The jam scene\")")
-    return (f"the case pins the model ({pred.model}) and the life is governed by {gov}, a geometric "
-            "criterion, which does not depend on the structural model")
+        return (
+            f"the life is governed by {gov}, a criterion of the {scenes.scene_of(gov)} scene: the operating "
+            f"model's estimate does not apply to it, and the {scenes.scene_of(gov)} model's own error is not "
+            'estimated per run (its convergence over three levels: docs/fem.md, "The jam scene")'
+        )
+    return (
+        f"the case pins the model ({pred.model}) and the life is governed by {gov}, a geometric "
+        "criterion, which does not depend on the structural model"
+    )
 
 
 def design_check(case: Case, pred: LifePrediction, inspected: bool, choice) -> dict | None:
@@ -188,9 +226,13 @@ def design_check(case: Case, pred: LifePrediction, inspected: bool, choice) -> d
     if not case.requirements:
         return None
     if inspected:
-        return {"skipped": "the requirements are the new design's; run without --inspection to check them",
-                "lines": ["requirements: not checked from an inspected state (they are the new design's; "
-                          "run without --inspection)"]}
+        return {
+            "skipped": "the requirements are the new design's; run without --inspection to check them",
+            "lines": [
+                "requirements: not checked from an inspected state (they are the new design's; "
+                "run without --inspection)"
+            ],
+        }
     from ..input.requirements import parse_requirements, verdict
     from ..life import predict_life
     from ..sweep.design_metrics import check_design, lower_bounds
@@ -201,8 +243,10 @@ def design_check(case: Case, pred: LifePrediction, inspected: bool, choice) -> d
     v = verdict(reqs, out, lower_bounds(out))
     lines = v.lines()
     if out.get("design_life_method") not in (None, "nominal"):
-        lines.append(f"  (life at P{100 * out['life_quantile']:g} of the prior by {out['design_life_method']}; "
-                     f"{out['design_life_lives']} lives beyond the nominal one)")
+        lines.append(
+            f"  (life at P{100 * out['life_quantile']:g} of the prior by {out['design_life_method']}; "
+            f"{out['design_life_lives']} lives beyond the nominal one)"
+        )
     quantities = {k: x for k, x in out.items() if not k.startswith("req.") and k not in v.columns()}
     return {**v.summary(), "quantities": quantities, "lines": lines}
 

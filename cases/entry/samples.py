@@ -57,10 +57,20 @@ def check_options(samples: int, by: Iterable[float], seed: int, sobol_samples: i
     return n
 
 
-def run_life_samples(case: str | Path | Case, overrides: Mapping[str, Any] | Iterable[str] | None = None, *,
-                     samples: int, inspection: str | Path | None = None, by: Iterable[float] = (), seed: int = 0,
-                     sobol_samples: int | None = None, work_dir: str | Path | None = None, backend=None,
-                     resume: bool = False, progress: bool = False) -> SamplesResult:
+def run_life_samples(
+    case: str | Path | Case,
+    overrides: Mapping[str, Any] | Iterable[str] | None = None,
+    *,
+    samples: int,
+    inspection: str | Path | None = None,
+    by: Iterable[float] = (),
+    seed: int = 0,
+    sobol_samples: int | None = None,
+    work_dir: str | Path | None = None,
+    backend=None,
+    resume: bool = False,
+    progress: bool = False,
+) -> SamplesResult:
     """The life of ``case`` as a distribution of ``samples`` draws (``by``: hours of P(fail by H)), or with
     ``inspection`` the remaining life from the latest inspection; the lives' store in ``work_dir``
     (default a temporary folder, removed), run on ``backend`` (``cases.sweep.Backend``, default local
@@ -81,8 +91,10 @@ def run_life_samples(case: str | Path | Case, overrides: Mapping[str, Any] | Ite
 
         data = Inspections(read_inspections(inspection, case), case["inspection.gauge_sigma_m"])
         if not unc:
-            raise CaseError("--inspection with --samples: the case has no [uncertainty]; allowed a case with "
-                            "at least one uncertain key to update (docs/uncertainty.md)")
+            raise CaseError(
+                "--inspection with --samples: the case has no [uncertainty]; allowed a case with "
+                "at least one uncertain key to update (docs/uncertainty.md)"
+            )
     work = Path(tempfile.mkdtemp(prefix="flightlife-samples-")) if work_dir is None else Path(work_dir)
     opts = {"n": n, "seed": seed, "by": by, "work": work, "backend": backend, "resume": resume, "progress": progress}
     try:
@@ -97,12 +109,24 @@ def run_life_samples(case: str | Path | Case, overrides: Mapping[str, Any] | Ite
 def _distribution(case, head: dict, *, n, seed, by, work, backend, resume, progress, sobol_samples) -> SamplesResult:
     from ..uncertainty.analysis import life_distribution
 
-    dist = life_distribution(case, n, seed=seed, by_hours=by, out_dir=work, backend=backend,
-                             resume=resume, progress=progress, n_sobol=sobol_samples)
+    dist = life_distribution(
+        case,
+        n,
+        seed=seed,
+        by_hours=by,
+        out_dir=work,
+        backend=backend,
+        resume=resume,
+        progress=progress,
+        n_sobol=sobol_samples,
+    )
     body = {**head, **dist.summary()}
-    lives = [None if not ok else (None if v == float("inf") else float(v)) for v, ok in zip(dist.lives(), _ok(dist.rows))]
-    body["plan"] = plan_block(case, lives, 0.0, None, f"the empirical quantile of {dist.design.n} prior samples "
-                              "(every uncertain key)")
+    lives = [
+        None if not ok else (None if v == float("inf") else float(v)) for v, ok in zip(dist.lives(), _ok(dist.rows))
+    ]
+    body["plan"] = plan_block(
+        case, lives, 0.0, None, f"the empirical quantile of {dist.design.n} prior samples (every uncertain key)"
+    )
     return SamplesResult(body=body, case=case, dist=dist)
 
 
@@ -114,18 +138,32 @@ def _update(case, unc, data, head: dict, *, n, seed, by, work, backend, resume, 
     fit = fit_rate(case, data, prior)
     warnings = tuple(fit_warnings(fit, *rate_factor_limit(case, prior)))
     post = posterior(case, unc, data, n=max(n, 512), seed=seed)
-    rem = remaining_life(case, post, data, n, seed=seed, by_hours=by, out_dir=work, backend=backend,
-                         resume=resume, progress=progress)
+    rem = remaining_life(
+        case, post, data, n, seed=seed, by_hours=by, out_dir=work, backend=backend, resume=resume, progress=progress
+    )
     rows, nominal = rem.pop("rows"), rem.pop("nominal")
-    body = {**head, "inspections_hours": [i.operating_hours for i in data.items], "gauge_sigma_m": data.sigma_m,
-            "posterior": post.summary(), "posterior_ess": post.ess, "posterior_rounds": post.rounds,
-            "posterior_points": int(post.x.shape[0]), "by_clock": "operating hours since new",
-            "nominal_remaining_hours": nominal.get("remaining_hours"), "remaining": rem}
-    body["plan"] = plan_block(case, [r.get("life_hours") for r in rows if r.get("status") == "ok"],
-                              data.last.operating_hours, data.last.date,
-                              f"the empirical quantile of {len(rows)} posterior draws (every uncertain key)", data, fit)
-    return SamplesResult(body=body, case=case, rows=tuple(rows), nominal=nominal, fit=fit, data=data,
-                         warnings=warnings)
+    body = {
+        **head,
+        "inspections_hours": [i.operating_hours for i in data.items],
+        "gauge_sigma_m": data.sigma_m,
+        "posterior": post.summary(),
+        "posterior_ess": post.ess,
+        "posterior_rounds": post.rounds,
+        "posterior_points": int(post.x.shape[0]),
+        "by_clock": "operating hours since new",
+        "nominal_remaining_hours": nominal.get("remaining_hours"),
+        "remaining": rem,
+    }
+    body["plan"] = plan_block(
+        case,
+        [r.get("life_hours") for r in rows if r.get("status") == "ok"],
+        data.last.operating_hours,
+        data.last.date,
+        f"the empirical quantile of {len(rows)} posterior draws (every uncertain key)",
+        data,
+        fit,
+    )
+    return SamplesResult(body=body, case=case, rows=tuple(rows), nominal=nominal, fit=fit, data=data, warnings=warnings)
 
 
 def _ok(rows) -> list[bool]:
@@ -144,6 +182,7 @@ def plan_block(case, lives, last_hours, last_date, basis, data=None, fit=None) -
         median, at = plan.median_life_hours, plan.next_inspection_hours
         if math.isfinite(fit.sd_log) and median is not None and at is not None:
             rate_case = restart_inspection(case.deterministic(), fit, data.last)[0]
-            plan = replace(plan, narrowing=expected_narrowing(case, rate_case, fit.sd_log, data.last.radius_m,
-                                                              at, median))
+            plan = replace(
+                plan, narrowing=expected_narrowing(case, rate_case, fit.sd_log, data.last.radius_m, at, median)
+            )
     return {**plan.summary(), "lines": plan.lines()}

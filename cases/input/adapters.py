@@ -19,22 +19,28 @@ from .loader import Case
 def flight_geometry(case: Case) -> wear.FlightGeometry:
     """``[flight]`` -> :class:`wear.FlightGeometry` (the wear model needs a helicoid: pitch > 0)."""
     if case["flight.pitch_m"] <= 0:
-        raise CaseError(f"flight.pitch_m = {case['flight.pitch_m']!r}: allowed (0, 5] for the wear model "
-                        "(pitch 0 is the flat-annulus FEM check only)")
-    return wear.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
-                               outer_radius_m=case["flight.outer_radius_m"],
-                               pitch_m=case["flight.pitch_m"],
-                               thickness_m=case["flight.thickness_m"],
-                               thickness_basis=case["flight.thickness_basis"])
+        raise CaseError(
+            f"flight.pitch_m = {case['flight.pitch_m']!r}: allowed (0, 5] for the wear model "
+            "(pitch 0 is the flat-annulus FEM check only)"
+        )
+    return wear.FlightGeometry(
+        inner_radius_m=case["flight.inner_radius_m"],
+        outer_radius_m=case["flight.outer_radius_m"],
+        pitch_m=case["flight.pitch_m"],
+        thickness_m=case["flight.thickness_m"],
+        thickness_basis=case["flight.thickness_basis"],
+    )
 
 
 def bulk(case: Case) -> wear.Bulk:
     """``[bulk]`` -> :class:`wear.Bulk`."""
-    return wear.Bulk(density_kg_per_m3=case["bulk.density_kg_per_m3"],
-                     flight_friction_angle_deg=case["bulk.flight_friction_angle_deg"],
-                     shell_friction=case["bulk.shell_friction"],
-                     internal_friction=case["bulk.internal_friction"],
-                     particle_diameter_m=case["bulk.particle_diameter_m"])
+    return wear.Bulk(
+        density_kg_per_m3=case["bulk.density_kg_per_m3"],
+        flight_friction_angle_deg=case["bulk.flight_friction_angle_deg"],
+        shell_friction=case["bulk.shell_friction"],
+        internal_friction=case["bulk.internal_friction"],
+        particle_diameter_m=case["bulk.particle_diameter_m"],
+    )
 
 
 def operating_point(case: Case) -> wear.OperatingPoint:
@@ -44,8 +50,10 @@ def operating_point(case: Case) -> wear.OperatingPoint:
 
 def duty_schedule(case: Case) -> wear.DutySchedule:
     """``[[duty]]`` (or the rated point with share 1)."""
-    return wear.DutySchedule(points=tuple(wear.OperatingPoint(d.speed_rpm, d.fill) for d in case.duty),
-                             shares=tuple(d.share for d in case.duty))
+    return wear.DutySchedule(
+        points=tuple(wear.OperatingPoint(d.speed_rpm, d.fill) for d in case.duty),
+        shares=tuple(d.share for d in case.duty),
+    )
 
 
 def archard(case: Case) -> wear.Archard:
@@ -73,27 +81,46 @@ def kinematics(case: Case) -> wear.Kinematics:
     """``[model]`` -> :class:`wear.Kinematics`: the ``model.kinematics`` preset, single keys override it."""
     preset = KINEMATICS_PRESETS[case["model.kinematics"]]
     names = ("bulk_rotation", "free_surface", "shell_pressure", "fluctuation", "pressure")
-    rot, surf, shell, fluct, pressure = (case[f"model.{n}"] if case[f"model.{n}"] is not None else d
-                                         for n, d in zip(names, preset))
+    rot, surf, shell, fluct, pressure = (
+        case[f"model.{n}"] if case[f"model.{n}"] is not None else d for n, d in zip(names, preset)
+    )
     if surf == "bulk" and rot != "ring":
-        raise CaseError(f"model.free_surface = {surf!r}: allowed 'bulk' only with model.bulk_rotation = 'ring' "
-                        f"(got {rot!r}); use 'screw'")
+        raise CaseError(
+            f"model.free_surface = {surf!r}: allowed 'bulk' only with model.bulk_rotation = 'ring' "
+            f"(got {rot!r}); use 'screw'"
+        )
     if shell != "centrifugal" and rot != "ring":
-        raise CaseError(f"model.shell_pressure = {shell!r}: allowed only with "
-                        f"model.bulk_rotation = 'ring' (got {rot!r}); use 'centrifugal'")
+        raise CaseError(
+            f"model.shell_pressure = {shell!r}: allowed only with "
+            f"model.bulk_rotation = 'ring' (got {rot!r}); use 'centrifugal'"
+        )
     if pressure == "balance" and (rot != "ring" or case["model.helix_angle"] != "local"):
-        raise CaseError(f"model.pressure = {pressure!r}: allowed 'balance' only with model.bulk_rotation = 'ring' "
-                        f"and model.helix_angle = 'local' (got {rot!r}, {case['model.helix_angle']!r}); use 'eq9'")
-    return wear.Kinematics(helix_angle=case["model.helix_angle"], helix_angle_deg=case["model.helix_angle_deg"],
-                           bulk_rotation=rot, free_surface=surf, shell_pressure=shell, fluctuation=fluct,
-                           pressure=pressure)
+        raise CaseError(
+            f"model.pressure = {pressure!r}: allowed 'balance' only with model.bulk_rotation = 'ring' "
+            f"and model.helix_angle = 'local' (got {rot!r}, {case['model.helix_angle']!r}); use 'eq9'"
+        )
+    return wear.Kinematics(
+        helix_angle=case["model.helix_angle"],
+        helix_angle_deg=case["model.helix_angle_deg"],
+        bulk_rotation=rot,
+        free_surface=surf,
+        shell_pressure=shell,
+        fluctuation=fluct,
+        pressure=pressure,
+    )
 
 
 def wear_case(case: Case) -> wear.WearCase:
     """Everything the wear model needs, from one validated case."""
-    return wear.WearCase(flight=flight_geometry(case), bulk=bulk(case), rated=operating_point(case),
-                         duty=duty_schedule(case), archard=archard(case), layers=layered_hardness(case),
-                         kinematics=kinematics(case))
+    return wear.WearCase(
+        flight=flight_geometry(case),
+        bulk=bulk(case),
+        rated=operating_point(case),
+        duty=duty_schedule(case),
+        archard=archard(case),
+        layers=layered_hardness(case),
+        kinematics=kinematics(case),
+    )
 
 
 def traction_function(case: Case, op: wear.OperatingPoint | None = None):
@@ -126,13 +153,22 @@ def wear_setup(case: Case, r_m: np.ndarray) -> tuple[WearModel, ThicknessState]:
         return wear_model(wc, r_m), initial_state(wc, r_m, t0)
     k, h = case["wear.coefficient"], case["wear.hardness_pa"]
     hf = case["hardfacing.hardness_pa"] if case["hardfacing.enabled"] else h
-    wm = WearModel(r_m=r_m, intensity_w_per_m2=np.full(r_m.shape, rate * h / k), coefficient=k,
-                   base_hardness_pa=h, hardfacing_hardness_pa=hf)
-    st = ThicknessState(r_m=r_m, depth_m=np.zeros_like(r_m), time_s=0.0,
-                        thickness_m=case["flight.thickness_m"] if t0 is None else t0,
-                        pitch_m=case["flight.pitch_m"],
-                        hardfacing_m=case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else 0.0,
-                        thickness_basis=case["flight.thickness_basis"])
+    wm = WearModel(
+        r_m=r_m,
+        intensity_w_per_m2=np.full(r_m.shape, rate * h / k),
+        coefficient=k,
+        base_hardness_pa=h,
+        hardfacing_hardness_pa=hf,
+    )
+    st = ThicknessState(
+        r_m=r_m,
+        depth_m=np.zeros_like(r_m),
+        time_s=0.0,
+        thickness_m=case["flight.thickness_m"] if t0 is None else t0,
+        pitch_m=case["flight.pitch_m"],
+        hardfacing_m=case["hardfacing.thickness_m"] if case["hardfacing.enabled"] else 0.0,
+        thickness_basis=case["flight.thickness_basis"],
+    )
     return wm, st
 
 
@@ -141,10 +177,13 @@ def mesh_geometry(case: Case):
     """``[flight]`` -> :class:`mesh.FlightGeometry` (pitch 0 allowed: the flat annulus)."""
     import mesh
 
-    return mesh.FlightGeometry(inner_radius_m=case["flight.inner_radius_m"],
-                               outer_radius_m=case["flight.outer_radius_m"],
-                               pitch_m=case["flight.pitch_m"], handedness=case["flight.handedness"],
-                               thickness_basis=case["flight.thickness_basis"])
+    return mesh.FlightGeometry(
+        inner_radius_m=case["flight.inner_radius_m"],
+        outer_radius_m=case["flight.outer_radius_m"],
+        pitch_m=case["flight.pitch_m"],
+        handedness=case["flight.handedness"],
+        thickness_basis=case["flight.thickness_basis"],
+    )
 
 
 def new_flight_profile(case: Case):
@@ -153,8 +192,12 @@ def new_flight_profile(case: Case):
     import mesh
 
     if case["flight.form"] == "helicoid":
-        return mesh.helicoid_form_profile(case["flight.inner_radius_m"], case["flight.thickness_m"],
-                                          case["flight.outer_radius_m"], case["flight.edge_thickness_m"])
+        return mesh.helicoid_form_profile(
+            case["flight.inner_radius_m"],
+            case["flight.thickness_m"],
+            case["flight.outer_radius_m"],
+            case["flight.edge_thickness_m"],
+        )
     return mesh.ThicknessProfile.constant(case["flight.thickness_m"])
 
 
@@ -186,19 +229,26 @@ def thickness_floor_m(case: Case) -> float:
         return DEFAULT_FLOOR_FRACTION * thinnest
     if floor >= thinnest:
         what = "flight.edge_thickness_m" if case["flight.form"] == "helicoid" else "flight.thickness_m"
-        raise CaseError(f"mesh.thickness_floor_m = {floor!r}: allowed (0, {thinnest:g}), below the new flight's "
-                        f"thinnest thickness ({what} = {thinnest:g} m): a floor at or above it cuts the new "
-                        f"flight's edge off before any wear (default: {DEFAULT_FLOOR_FRACTION:g} x {thinnest:g} m)")
+        raise CaseError(
+            f"mesh.thickness_floor_m = {floor!r}: allowed (0, {thinnest:g}), below the new flight's "
+            f"thinnest thickness ({what} = {thinnest:g} m): a floor at or above it cuts the new "
+            f"flight's edge off before any wear (default: {DEFAULT_FLOOR_FRACTION:g} x {thinnest:g} m)"
+        )
     return float(floor)
 
 
 def mesh_options_from_case(case: Case) -> dict:
     """Keyword arguments of ``mesh.build_flight`` from the case's ``[mesh]`` section (the floor:
     :func:`thickness_floor_m`, the same as ``stress`` and ``life`` mesh with)."""
-    opts = dict(kind=case["mesh.kind"], radial_elements=case["mesh.radial_elements"],
-                circumferential_elements=case["mesh.circumferential_elements"],
-                thickness_layers=case["mesh.thickness_layers"], hardfacing_layers=case["mesh.hardfacing_layers"],
-                radial_grading=case["mesh.radial_grading"], thickness_floor_m=thickness_floor_m(case))
+    opts = dict(
+        kind=case["mesh.kind"],
+        radial_elements=case["mesh.radial_elements"],
+        circumferential_elements=case["mesh.circumferential_elements"],
+        thickness_layers=case["mesh.thickness_layers"],
+        hardfacing_layers=case["mesh.hardfacing_layers"],
+        radial_grading=case["mesh.radial_grading"],
+        thickness_floor_m=thickness_floor_m(case),
+    )
     if case["mesh.sector_deg"] is not None:
         opts["extent_deg"] = case["mesh.sector_deg"]
     else:
@@ -211,6 +261,8 @@ def material(case: Case):
     """``[material]`` -> :class:`fem.Material`."""
     import fem
 
-    return fem.Material(youngs_modulus_pa=case["material.youngs_modulus_pa"],
-                        poisson_ratio=case["material.poisson_ratio"],
-                        density_kg_per_m3=case["material.density_kg_per_m3"])
+    return fem.Material(
+        youngs_modulus_pa=case["material.youngs_modulus_pa"],
+        poisson_ratio=case["material.poisson_ratio"],
+        density_kg_per_m3=case["material.density_kg_per_m3"],
+    )

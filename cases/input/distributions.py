@@ -131,11 +131,13 @@ def parse_one(key: str, raw: Any, nominal: Any) -> Uncertain:
     """Check one ``[uncertainty]`` entry against the key's schema range."""
     label = f'uncertainty."{key}"'
     if key not in KEYS:
-        raise CaseError(f"{label}: unknown key; allowed: the number keys of cases/input/schema.py, e.g. wear.coefficient")
+        raise CaseError(
+            f"{label}: unknown key; allowed: the number keys of cases/input/schema.py, e.g. wear.coefficient"
+        )
     if KEYS[key].kind is not float:
         raise CaseError(f"{label}: a {KEYS[key].kind.__name__} key; allowed only number (float) keys")
     if not isinstance(raw, Mapping):
-        raise CaseError(f"{label} = {raw!r}: allowed a table {{ dist = \"normal\" | \"lognormal\" | \"uniform\", ... }}")
+        raise CaseError(f'{label} = {raw!r}: allowed a table {{ dist = "normal" | "lognormal" | "uniform", ... }}')
     dist = raw.get("dist")
     if dist not in DISTS:
         raise CaseError(f"{label}.dist = {dist!r}: allowed one of {', '.join(repr(d) for d in DISTS)}")
@@ -169,8 +171,10 @@ def parse_one(key: str, raw: Any, nominal: Any) -> Uncertain:
     u = Uncertain(key=key, dist=dist, params=tuple(params.items()), lo=lo, hi=hi)
     fa, fb = u.mass_bounds()
     if not fb - fa > 1e-9:
-        raise CaseError(f"{label} = {u.describe()}: allowed a distribution with mass inside {allowed} "
-                        f"(the range of {key}); this one has {fb - fa:.2g}")
+        raise CaseError(
+            f"{label} = {u.describe()}: allowed a distribution with mass inside {allowed} "
+            f"(the range of {key}); this one has {fb - fa:.2g}"
+        )
     return u
 
 
@@ -179,5 +183,5 @@ def parse_uncertainty(raw: Any, values: Mapping[str, Any]) -> tuple[Uncertain, .
     if raw is None:
         return ()
     if not isinstance(raw, Mapping):
-        raise CaseError(f"uncertainty = {raw!r}: allowed a table [uncertainty] of \"key\" = {{ dist = ... }}")
+        raise CaseError(f'uncertainty = {raw!r}: allowed a table [uncertainty] of "key" = {{ dist = ... }}')
     return tuple(parse_one(k, v, values.get(k)) for k, v in raw.items())

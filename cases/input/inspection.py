@@ -73,8 +73,13 @@ def read_inspection(path: str | Path, case: Case) -> Inspection:
     """The latest inspection of a file (thickness capped at nominal), as measured."""
     last = read_inspections(path, case)[-1]
     t0 = adapters.nominal_thickness(case, last.radius_m)
-    return Inspection(radius_m=last.radius_m, thickness_m=np.minimum(last.thickness_m, t0),
-                      operating_hours=last.operating_hours, source=last.source, date=last.date)
+    return Inspection(
+        radius_m=last.radius_m,
+        thickness_m=np.minimum(last.thickness_m, t0),
+        operating_hours=last.operating_hours,
+        source=last.source,
+        date=last.date,
+    )
 
 
 def _column(header: tuple[str, ...], options: dict[str, float], label: str) -> tuple[str, float]:
@@ -82,8 +87,10 @@ def _column(header: tuple[str, ...], options: dict[str, float], label: str) -> t
     if len(found) > 1:
         raise CaseError(f"{label}: columns = {list(header)!r}: allowed one of {', '.join(options)} (found {found})")
     if not found:
-        raise CaseError(f"{label}: columns = {list(header)!r}: allowed a header with {', '.join(COLUMNS)} "
-                        f"[, {DATE_COLUMN}] (missing {' or '.join(options)})")
+        raise CaseError(
+            f"{label}: columns = {list(header)!r}: allowed a header with {', '.join(COLUMNS)} "
+            f"[, {DATE_COLUMN}] (missing {' or '.join(options)})"
+        )
     return found[0], options[found[0]]
 
 
@@ -103,8 +110,10 @@ def read_inspections(path: str | Path, case: Case) -> tuple[Inspection, ...]:
     rcol, rf = _column(header, RADIUS_COLUMNS, label)
     tcol, tf = _column(header, THICKNESS_COLUMNS, label)
     if HOURS_COLUMN not in header:
-        raise CaseError(f"{label}: columns = {list(header)!r}: allowed a header with {', '.join(COLUMNS)} "
-                        f"[, {DATE_COLUMN}] (missing {HOURS_COLUMN})")
+        raise CaseError(
+            f"{label}: columns = {list(header)!r}: allowed a header with {', '.join(COLUMNS)} "
+            f"[, {DATE_COLUMN}] (missing {HOURS_COLUMN})"
+        )
     rows = [dict(zip(header, (v.strip() for v in row))) for row in csv.reader(lines[1:]) if any(v.strip() for v in row)]
     if not rows:
         raise CaseError(f"{label}: rows = 0: allowed at least 1 reading")
@@ -139,9 +148,11 @@ def _checked_radii(label: str, case: Case, r: np.ndarray, rf: float, rcol: str) 
     tol = 1e-6 * ra
     for i, v in enumerate(r):
         if not ri - tol <= v <= ra + tol:
-            raise CaseError(f"{label} row {i + 1}: {rcol} = {v / rf:g}: allowed [{ri / rf:g}, {ra / rf:g}] "
-                            f"(a reading on the flight, flight.inner_radius_m to flight.outer_radius_m"
-                            f"{_units_hint(v, ri, ra, rcol)})")
+            raise CaseError(
+                f"{label} row {i + 1}: {rcol} = {v / rf:g}: allowed [{ri / rf:g}, {ra / rf:g}] "
+                f"(a reading on the flight, flight.inner_radius_m to flight.outer_radius_m"
+                f"{_units_hint(v, ri, ra, rcol)})"
+            )
     return np.clip(r, ri, ra)
 
 
@@ -149,18 +160,21 @@ def _check_thickness(label: str, case: Case, r: np.ndarray, t: np.ndarray, tf: f
     """Each reading between 0 and the new flight's thickness there plus tolerance and 4 gauge sigmas."""
     t0 = adapters.nominal_thickness(case, r)
     basis = case["flight.thickness_basis"]
-    reading = ("the gauge reading normal to the carrying face" if basis == "normal"
-               else "the axial thickness")
+    reading = "the gauge reading normal to the carrying face" if basis == "normal" else "the axial thickness"
     gauge = 4 * case["inspection.gauge_sigma_m"]
     t_max = t0 * (1 + THICKNESS_TOLERANCE) + gauge
     for i, v in enumerate(t):
         if v < 0 or v > t_max[i]:
-            hint = (f"; {v / tf:g} looks like millimetres: name the column thickness_mm"
-                    if tcol == "thickness_m" and 0 <= v * 1e-3 <= t_max[i] else "")
+            hint = (
+                f"; {v / tf:g} looks like millimetres: name the column thickness_mm"
+                if tcol == "thickness_m" and 0 <= v * 1e-3 <= t_max[i]
+                else ""
+            )
             raise CaseError(
                 f"{label} row {i + 1}: {tcol} = {v / tf:g}: allowed [0, {t_max[i] / tf:g}] "
                 f"({reading}, flight.thickness_basis = {basis!r}; the new flight's {t0[i] / tf:g} + "
-                f"{THICKNESS_TOLERANCE:.0%} + 4 inspection.gauge_sigma_m{hint})")
+                f"{THICKNESS_TOLERANCE:.0%} + 4 inspection.gauge_sigma_m{hint})"
+            )
 
 
 def _check_hours(label: str, case: Case, hours: np.ndarray) -> None:
@@ -168,10 +182,15 @@ def _check_hours(label: str, case: Case, hours: np.ndarray) -> None:
     max_h = case["life.max_hours"]
     for i, h in enumerate(hours):
         if h < 0 or h > max_h:
-            hint = (f"; {h:g} looks like seconds: {h / SECONDS_PER_HOUR:,.1f} h"
-                    if 0 < h / SECONDS_PER_HOUR <= max_h else "")
-            raise CaseError(f"{label} row {i + 1}: {HOURS_COLUMN} = {h:g}: allowed [0, {max_h:g}] (the hours the "
-                            f"flight had run, within the case's horizon life.max_hours{hint})")
+            hint = (
+                f"; {h:g} looks like seconds: {h / SECONDS_PER_HOUR:,.1f} h"
+                if 0 < h / SECONDS_PER_HOUR <= max_h
+                else ""
+            )
+            raise CaseError(
+                f"{label} row {i + 1}: {HOURS_COLUMN} = {h:g}: allowed [0, {max_h:g}] (the hours the "
+                f"flight had run, within the case's horizon life.max_hours{hint})"
+            )
 
 
 def _campaigns(label: str, p: Path, r, t, hours, dates) -> list[Inspection]:
@@ -182,16 +201,21 @@ def _campaigns(label: str, p: Path, r, t, hours, dates) -> list[Inspection]:
         idx = np.flatnonzero(hours == h)
         ds = {dates[i] for i in idx}
         if len(ds) > 1:
-            raise CaseError(f"{label}: {DATE_COLUMN} = {sorted(str(d) for d in ds)} at {HOURS_COLUMN} = {h:g}: "
-                            "allowed one date per inspection (the rows with one value of operating_hours)")
+            raise CaseError(
+                f"{label}: {DATE_COLUMN} = {sorted(str(d) for d in ds)} at {HOURS_COLUMN} = {h:g}: "
+                "allowed one date per inspection (the rows with one value of operating_hours)"
+            )
         order = idx[np.argsort(r[idx], kind="stable")]
-        out.append(Inspection(radius_m=r[order], thickness_m=t[order], operating_hours=float(h), source=str(p),
-                              date=ds.pop()))
+        out.append(
+            Inspection(radius_m=r[order], thickness_m=t[order], operating_hours=float(h), source=str(p), date=ds.pop())
+        )
     dated = [i for i in out if i.date is not None]
     for a, b in zip(dated, dated[1:]):
         if b.date <= a.date:
-            raise CaseError(f"{label}: {DATE_COLUMN} = {b.date} at {b.operating_hours:g} h: allowed after "
-                            f"{a.date} (the {a.operating_hours:g} h inspection; dates go forward with the hours)")
+            raise CaseError(
+                f"{label}: {DATE_COLUMN} = {b.date} at {b.operating_hours:g} h: allowed after "
+                f"{a.date} (the {a.operating_hours:g} h inspection; dates go forward with the hours)"
+            )
     return out
 
 
@@ -209,8 +233,9 @@ def _date(label: str, i: int, raw: str | None) -> dt.date | None:
     try:
         return dt.date.fromisoformat(raw.strip())
     except ValueError:
-        raise CaseError(f"{label} row {i + 1}: {DATE_COLUMN} = {raw!r}: allowed an ISO date YYYY-MM-DD "
-                        "(or empty)") from None
+        raise CaseError(
+            f"{label} row {i + 1}: {DATE_COLUMN} = {raw!r}: allowed an ISO date YYYY-MM-DD (or empty)"
+        ) from None
 
 
 def _check_no_growth(label: str, items: list[Inspection], sigma: float) -> None:
@@ -228,4 +253,5 @@ def _check_no_growth(label: str, items: list[Inspection], sigma: float) -> None:
             raise CaseError(
                 f"{label}: thickness_m = {b.thickness_m[j]:g} at radius_m = {b.radius_m[j]:g} after "
                 f"{b.operating_hours:g} h: allowed at most {before[j]:g} (the {a.operating_hours:g} h inspection) "
-                f"+ {lim:g} (4 sqrt(2) inspection.gauge_sigma_m; a flight does not grow)")
+                f"+ {lim:g} (4 sqrt(2) inspection.gauge_sigma_m; a flight does not grow)"
+            )

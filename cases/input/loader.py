@@ -64,14 +64,20 @@ class Case:
         if self.uncertainty:
             out["uncertainty"] = {k: dict(v) for k, v in self.uncertainty.items()}
         if self.requirements:
-            out["requirements"] = {k: list(v) if isinstance(v, (list, tuple)) else v
-                                   for k, v in self.requirements.items()}
+            out["requirements"] = {
+                k: list(v) if isinstance(v, (list, tuple)) else v for k, v in self.requirements.items()
+            }
         return out
 
     def deterministic(self) -> Case:
         """The same case without its ``[uncertainty]`` table (the nominal values)."""
-        return Case(values=self.values, duty=self.duty, source=self.source, explicit_duty=self.explicit_duty,
-                    defaulted=self.defaulted)
+        return Case(
+            values=self.values,
+            duty=self.duty,
+            source=self.source,
+            explicit_duty=self.explicit_duty,
+            defaulted=self.defaulted,
+        )
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> Case:
         """A new validated case with some dotted keys replaced."""
@@ -140,8 +146,9 @@ def validate(nested: Mapping[str, Any], source: str = "") -> Case:
         if sec in ("duty", "uncertainty", "requirements"):
             continue
         if sec not in SECTIONS:
-            raise CaseError(f"[{sec}]: unknown section; allowed sections: {', '.join(SECTIONS)}, duty, uncertainty, "
-                            "requirements")
+            raise CaseError(
+                f"[{sec}]: unknown section; allowed sections: {', '.join(SECTIONS)}, duty, uncertainty, requirements"
+            )
         if not isinstance(body, Mapping):
             raise CaseError(f"{sec} = {body!r}: allowed a table [{sec}]")
         for name, v in body.items():
@@ -173,29 +180,37 @@ def validate(nested: Mapping[str, Any], source: str = "") -> Case:
     raw_req = nested.get("requirements")
     parse_requirements(raw_req, unc)  # checked here, so a bad table fails every command
     req = MappingProxyType({k: tuple(v) if isinstance(v, list) else v for k, v in (raw_req or {}).items()})
-    return Case(values=MappingProxyType(values), duty=duty, source=source, explicit_duty=explicit, defaulted=defaulted,
-                uncertainty=unc, requirements=req)
+    return Case(
+        values=MappingProxyType(values),
+        duty=duty,
+        source=source,
+        explicit_duty=explicit,
+        defaulted=defaulted,
+        uncertainty=unc,
+        requirements=req,
+    )
 
 
 def _check_consistency(v: dict[str, Any]) -> None:
     ri, ra = v["flight.inner_radius_m"], v["flight.outer_radius_m"]
     if ri >= ra:
-        raise CaseError(
-            f"flight.inner_radius_m = {ri!r}: allowed below flight.outer_radius_m = {ra!r}")
+        raise CaseError(f"flight.inner_radius_m = {ri!r}: allowed below flight.outer_radius_m = {ra!r}")
     t, pitch = v["flight.thickness_m"], v["flight.pitch_m"]
     if pitch > 0 and t >= pitch:
-        raise CaseError(
-            f"flight.thickness_m = {t!r}: allowed below flight.pitch_m = {pitch!r} (turns would overlap)")
+        raise CaseError(f"flight.thickness_m = {t!r}: allowed below flight.pitch_m = {pitch!r} (turns would overlap)")
     if t >= ra - ri:
-        raise CaseError(
-            f"flight.thickness_m = {t!r}: allowed below the flight width r_a - r_i = {ra - ri:g} m")
+        raise CaseError(f"flight.thickness_m = {t!r}: allowed below the flight width r_a - r_i = {ra - ri:g} m")
     lump, gap = v["jam.lump_size_m"], v["casing.clearance_m"]
     if lump <= gap:
-        raise CaseError(f"jam.lump_size_m = {lump!r}: allowed above casing.clearance_m = {gap!r} "
-                        "(a smaller lump passes through the gap and cannot wedge)")
+        raise CaseError(
+            f"jam.lump_size_m = {lump!r}: allowed above casing.clearance_m = {gap!r} "
+            "(a smaller lump passes through the gap and cannot wedge)"
+        )
     if pitch > 0 and lump > pitch:
-        raise CaseError(f"jam.lump_size_m = {lump!r}: allowed up to flight.pitch_m = {pitch!r} "
-                        "(a larger lump does not fit between the flights)")
+        raise CaseError(
+            f"jam.lump_size_m = {lump!r}: allowed up to flight.pitch_m = {pitch!r} "
+            "(a larger lump does not fit between the flights)"
+        )
     edge = v["flight.edge_thickness_m"]
     if v["flight.form"] == "helicoid":
         if edge is None:  # volume constancy of the rolled strip (cases.input.rolled; issue 22)
@@ -203,19 +218,27 @@ def _check_consistency(v: dict[str, Any]) -> None:
 
             edge = v["flight.edge_thickness_m"] = rolled_edge_thickness_m(t, ri, ra, pitch, v["flight.thickness_basis"])
         if edge > t:
-            raise CaseError(f"flight.edge_thickness_m = {edge!r}: allowed (0, {t!r}] (a helicoid flight is "
-                            f"thickest at the root, flight.thickness_m = {t!r})")
+            raise CaseError(
+                f"flight.edge_thickness_m = {edge!r}: allowed (0, {t!r}] (a helicoid flight is "
+                f"thickest at the root, flight.thickness_m = {t!r})"
+            )
     elif edge is not None:
-        raise CaseError(f"flight.edge_thickness_m = {edge!r}: allowed only with flight.form = 'helicoid' "
-                        f"(flight.form = {v['flight.form']!r} has one thickness)")
+        raise CaseError(
+            f"flight.edge_thickness_m = {edge!r}: allowed only with flight.form = 'helicoid' "
+            f"(flight.form = {v['flight.form']!r} has one thickness)"
+        )
     if v["flight.thickness_basis"] == "normal" and pitch > 0 and t >= ri:
-        raise CaseError(f"flight.thickness_m = {t!r}: allowed below flight.inner_radius_m = {ri!r} with "
-                        "flight.thickness_basis = 'normal' (a normal offset of the helicoid reaches past the axis)")
+        raise CaseError(
+            f"flight.thickness_m = {t!r}: allowed below flight.inner_radius_m = {ri!r} with "
+            "flight.thickness_basis = 'normal' (a normal offset of the helicoid reaches past the axis)"
+        )
     if v["hardfacing.enabled"]:
         thinnest = t if edge is None else edge
         if v["hardfacing.thickness_m"] >= thinnest:
-            raise CaseError(f"hardfacing.thickness_m = {v['hardfacing.thickness_m']!r}: allowed below "
-                            f"{'flight.thickness_m' if edge is None else 'flight.edge_thickness_m'} = {thinnest!r}")
+            raise CaseError(
+                f"hardfacing.thickness_m = {v['hardfacing.thickness_m']!r}: allowed below "
+                f"{'flight.thickness_m' if edge is None else 'flight.edge_thickness_m'} = {thinnest!r}"
+            )
 
 
 def _duty(raw: Any, values: dict[str, Any]) -> tuple[tuple[DutyPoint, ...], bool]:
@@ -265,7 +288,7 @@ def read_nested(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
     if base is None:
         return nested
     if not isinstance(base, str):
-        raise CaseError(f"base = {base!r} in {p.name}: allowed the file name of another case, e.g. \"lx200.toml\"")
+        raise CaseError(f'base = {base!r} in {p.name}: allowed the file name of another case, e.g. "lx200.toml"')
     bp = (p.parent / base).resolve()
     if bp in _seen or bp == p.resolve():
         raise CaseError(f"base = {base!r} in {p.name}: allowed a case that does not lead back to this one")

@@ -27,15 +27,18 @@ def read_text(path: str | Path, what: str) -> str:
     try:
         data = p.read_bytes()
     except OSError as exc:
-        raise CaseError(f"{what} = {str(p)!r}: cannot be read ({exc.strerror or exc}); "
-                        "allowed a readable text file") from None
+        raise CaseError(
+            f"{what} = {str(p)!r}: cannot be read ({exc.strerror or exc}); allowed a readable text file"
+        ) from None
     if b"\x00" in data:
         raise CaseError(f"{what} = {str(p)!r}: a binary file (it holds NUL bytes); allowed a UTF-8 text file")
     try:  # a UTF-8 byte-order mark (a spreadsheet's "CSV UTF-8") is not part of the text (issue 26)
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise CaseError(f"{what} = {str(p)!r}: not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); "
-                        "allowed a UTF-8 text file (re-save it as UTF-8)") from None
+        raise CaseError(
+            f"{what} = {str(p)!r}: not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); "
+            "allowed a UTF-8 text file (re-save it as UTF-8)"
+        ) from None
 
 
 def _nonempty(value, what: str) -> Path:
@@ -49,8 +52,10 @@ def _probe(folder: Path, what: str, value) -> None:
     try:
         fd, name = tempfile.mkstemp(prefix=".flightlife-probe-", dir=folder)
     except OSError as exc:
-        raise CaseError(f"{what} = {str(value)!r}: cannot write in {str(folder)!r} "
-                        f"({exc.strerror or exc}); allowed a path in a writable folder") from None
+        raise CaseError(
+            f"{what} = {str(value)!r}: cannot write in {str(folder)!r} "
+            f"({exc.strerror or exc}); allowed a path in a writable folder"
+        ) from None
     os.close(fd)
     os.unlink(name)
 
@@ -71,12 +76,14 @@ def check_output_file(value, what: str) -> Path:
     if not parent.is_dir():
         anc = _existing_ancestor(parent)
         why = "is a file" if anc.exists() and not anc.is_dir() else "does not exist"
-        raise CaseError(f"{what} = {str(value)!r}: its folder {str(parent)!r} {why}; "
-                        "allowed a file in an existing, writable folder")
+        raise CaseError(
+            f"{what} = {str(value)!r}: its folder {str(parent)!r} {why}; allowed a file in an existing, writable folder"
+        )
     _probe(parent, what, value)
     if p.exists() and not os.access(p, os.W_OK):
-        raise CaseError(f"{what} = {str(value)!r}: an existing file that cannot be overwritten; "
-                        "allowed a writable path")
+        raise CaseError(
+            f"{what} = {str(value)!r}: an existing file that cannot be overwritten; allowed a writable path"
+        )
     return p
 
 

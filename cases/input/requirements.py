@@ -49,10 +49,14 @@ LIMITS: dict[str, tuple[str, str, str, str]] = {
 }
 #: objective as written -> (the quantity it ranks by, True where larger is better)
 OBJECTIVES: dict[str, tuple[str, bool]] = {
-    "flight_mass_kg": ("flight_mass_kg", False), "power_kw": ("power_kw", False),
-    "power_standard_kw": ("power_standard_kw", False), "torque_nm": ("torque_nm", False),
-    "life_hours": ("design_life_hours", True), "mass_flow_t_per_h": ("mass_flow_t_per_h", True),
-    "jam_margin": ("jam_margin", True)}
+    "flight_mass_kg": ("flight_mass_kg", False),
+    "power_kw": ("power_kw", False),
+    "power_standard_kw": ("power_standard_kw", False),
+    "torque_nm": ("torque_nm", False),
+    "life_hours": ("design_life_hours", True),
+    "mass_flow_t_per_h": ("mass_flow_t_per_h", True),
+    "jam_margin": ("jam_margin", True),
+}
 #: the quantity ``design_life_hours``: the life at ``life_quantile`` of the prior, or the nominal life
 SETTINGS = ("life_quantile", "life_quantile_keys", "life_samples", "drive_efficiency", "objective")
 assert set(LIMITS) | set(SETTINGS) == set(REQUIREMENT_KEYS)
@@ -80,7 +84,7 @@ class Requirements:
 
     items: tuple[Requirement, ...]
     life_quantile: float | None = None
-    life_quantile_keys: tuple[str, ...] = ()   # empty: the whole prior
+    life_quantile_keys: tuple[str, ...] = ()  # empty: the whole prior
     life_samples: int = 8
     drive_efficiency: float = 1.0
     objective: str = "flight_mass_kg"
@@ -99,10 +103,20 @@ class Requirements:
         return OBJECTIVES[self.objective][1]
 
     def objective_label(self) -> str:
-        unit = {"flight_mass_kg": "kg", "power_kw": "kW", "power_standard_kw": "kW", "torque_nm": "N m",
-                "life_hours": "h", "mass_flow_t_per_h": "t/h", "jam_margin": ""}[self.objective]
-        name = self.objective + (f" at P{100 * self.life_quantile:g}" if self.objective == "life_hours"
-                                 and self.life_quantile is not None else "")
+        unit = {
+            "flight_mass_kg": "kg",
+            "power_kw": "kW",
+            "power_standard_kw": "kW",
+            "torque_nm": "N m",
+            "life_hours": "h",
+            "mass_flow_t_per_h": "t/h",
+            "jam_margin": "",
+        }[self.objective]
+        name = self.objective + (
+            f" at P{100 * self.life_quantile:g}"
+            if self.objective == "life_hours" and self.life_quantile is not None
+            else ""
+        )
         return f"{name} ({'largest' if self.maximise else 'smallest'} first{', ' + unit if unit else ''})"
 
     def as_dict(self) -> dict[str, Any]:
@@ -135,56 +149,84 @@ def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirem
     if raw is None:
         return None
     if not isinstance(raw, Mapping):
-        raise CaseError(f"requirements = {raw!r}: allowed a table [requirements] of limits, e.g. "
-                        "life_hours_min = 500.0")
+        raise CaseError(
+            f"requirements = {raw!r}: allowed a table [requirements] of limits, e.g. life_hours_min = 500.0"
+        )
     for k, v in raw.items():
         if k not in REQUIREMENT_KEYS:
             raise CaseError(f"requirements.{k} = {v!r}: unknown key; allowed: {', '.join(REQUIREMENT_KEYS)}")
-    items = tuple(Requirement(k, *LIMITS[k][:2], float(_number(k, v)), *LIMITS[k][2:])
-                  for k, v in raw.items() if k in LIMITS)
+    items = tuple(
+        Requirement(k, *LIMITS[k][:2], float(_number(k, v)), *LIMITS[k][2:]) for k, v in raw.items() if k in LIMITS
+    )
     if not items:
-        raise CaseError(f"requirements = {dict(raw)!r}: no requirement; allowed at least one of "
-                        f"{', '.join(LIMITS)}")
+        raise CaseError(f"requirements = {dict(raw)!r}: no requirement; allowed at least one of {', '.join(LIMITS)}")
     objective = raw.get("objective", REQUIREMENT_KEYS["objective"].default)
     if objective not in OBJECTIVES:
         raise out_of_range("requirements.objective", objective, REQUIREMENT_KEYS["objective"].allowed())
     q = raw.get("life_quantile")
     q = None if q is None else float(_number("life_quantile", q))
     if q is not None:  # the life compared is the quantile's: say so wherever it is printed
-        items = tuple(Requirement(r.key, r.quantity, r.sense, r.limit, r.unit, f"life at P{100 * q:g} of the prior")
-                      if r.key == "life_hours_min" else r for r in items)
+        items = tuple(
+            Requirement(r.key, r.quantity, r.sense, r.limit, r.unit, f"life at P{100 * q:g} of the prior")
+            if r.key == "life_hours_min"
+            else r
+            for r in items
+        )
     wants_life = "life_hours_min" in raw or objective == "life_hours"
     if q is not None and not wants_life:
-        raise CaseError(f"requirements.life_quantile = {q!r}: allowed only with life_hours_min or "
-                        "objective = 'life_hours' (the quantile of which life?)")
+        raise CaseError(
+            f"requirements.life_quantile = {q!r}: allowed only with life_hours_min or "
+            "objective = 'life_hours' (the quantile of which life?)"
+        )
     prior = tuple(uncertain_keys)
     if q is not None and not prior:
-        raise CaseError(f"requirements.life_quantile = {q!r}: the case has no [uncertainty] prior to take it "
-                        "over; allowed with an [uncertainty] table, or drop life_quantile (the nominal life)")
+        raise CaseError(
+            f"requirements.life_quantile = {q!r}: the case has no [uncertainty] prior to take it "
+            "over; allowed with an [uncertainty] table, or drop life_quantile (the nominal life)"
+        )
     for k in ("life_quantile_keys", "life_samples"):
         if k in raw and q is None:
             raise CaseError(f"requirements.{k} = {raw[k]!r}: allowed only with requirements.life_quantile")
     keys = raw.get("life_quantile_keys", [])
-    if not isinstance(keys, (list, tuple)) or not keys and "life_quantile_keys" in raw \
-            or not all(isinstance(k, str) for k in keys):
-        raise CaseError(f"requirements.life_quantile_keys = {keys!r}: allowed a non-empty list of keys of the "
-                        f"[uncertainty] prior: {', '.join(prior) or '(none)'}")
+    if (
+        not isinstance(keys, (list, tuple))
+        or not keys
+        and "life_quantile_keys" in raw
+        or not all(isinstance(k, str) for k in keys)
+    ):
+        raise CaseError(
+            f"requirements.life_quantile_keys = {keys!r}: allowed a non-empty list of keys of the "
+            f"[uncertainty] prior: {', '.join(prior) or '(none)'}"
+        )
     for k in keys:
         if k not in prior:
-            raise CaseError(f"requirements.life_quantile_keys = {keys!r}: {k!r} is not in the [uncertainty] "
-                            f"prior; allowed: {', '.join(prior)}")
+            raise CaseError(
+                f"requirements.life_quantile_keys = {keys!r}: {k!r} is not in the [uncertainty] "
+                f"prior; allowed: {', '.join(prior)}"
+            )
     if len(set(keys)) != len(keys):
         raise CaseError(f"requirements.life_quantile_keys = {keys!r}: allowed distinct keys")
-    samples = _number("life_samples", raw["life_samples"]) if "life_samples" in raw \
+    samples = (
+        _number("life_samples", raw["life_samples"])
+        if "life_samples" in raw
         else REQUIREMENT_KEYS["life_samples"].default
+    )
     wants_std = "motor_power_kw" in raw or objective == "power_standard_kw"
     if "drive_efficiency" in raw and not wants_std:
-        raise CaseError(f"requirements.drive_efficiency = {raw['drive_efficiency']!r}: allowed only with "
-                        "motor_power_kw or objective = 'power_standard_kw' (it sets the motor power the standard "
-                        "asks for)")
+        raise CaseError(
+            f"requirements.drive_efficiency = {raw['drive_efficiency']!r}: allowed only with "
+            "motor_power_kw or objective = 'power_standard_kw' (it sets the motor power the standard "
+            "asks for)"
+        )
     eta = float(_number("drive_efficiency", raw["drive_efficiency"])) if "drive_efficiency" in raw else 1.0
-    return Requirements(items=items, life_quantile=q, life_quantile_keys=tuple(keys), life_samples=int(samples),
-                        drive_efficiency=eta, objective=objective)
+    return Requirements(
+        items=items,
+        life_quantile=q,
+        life_quantile_keys=tuple(keys),
+        life_samples=int(samples),
+        drive_efficiency=eta,
+        objective=objective,
+    )
 
 
 @dataclass(frozen=True)
@@ -192,11 +234,11 @@ class Check:
     """One requirement's verdict for one design."""
 
     requirement: Requirement
-    value: float | None          # the design's quantity (None: could not be computed)
-    margin: float | None         # signed, in the requirement's unit; < 0 fails
-    fraction: float | None       # margin / |limit| (the margin itself for a limit of 0)
+    value: float | None  # the design's quantity (None: could not be computed)
+    margin: float | None  # signed, in the requirement's unit; < 0 fails
+    fraction: float | None  # margin / |limit| (the margin itself for a limit of 0)
     passed: bool
-    lower_bound: bool = False    # the value is a lower bound (a life beyond the horizon)
+    lower_bound: bool = False  # the value is a lower bound (a life beyond the horizon)
 
     def line(self) -> str:
         r = self.requirement
@@ -204,8 +246,10 @@ class Check:
         if self.value is None:
             return f"{r.key:22s} FAIL  not computed  [{r.describe()}]"
         value = f"{'>= ' if self.lower_bound else ''}{self.value:,.4g}{unit}"
-        return (f"{r.key:22s} {'pass' if self.passed else 'FAIL'}  {value:>16s}  margin {self.margin:+,.4g}{unit} "
-                f"({self.fraction:+.1%})  [{r.describe()}]")
+        return (
+            f"{r.key:22s} {'pass' if self.passed else 'FAIL'}  {value:>16s}  margin {self.margin:+,.4g}{unit} "
+            f"({self.fraction:+.1%})  [{r.describe()}]"
+        )
 
 
 def check(req: Requirement, value: float | None, lower_bound: bool = False) -> Check:
@@ -243,26 +287,53 @@ class Verdict:
     def columns(self) -> dict[str, Any]:
         """Flat columns of a results row: ``verdict``, ``failing_requirement``, ``n_failing`` and
         ``req.<key>.value`` / ``.margin`` / ``.margin_fraction`` / ``.pass`` per requirement."""
-        out: dict[str, Any] = {"verdict": "pass" if self.passed else "fail",
-                               "failing_requirement": self.first_failing, "n_failing": len(self.failing)}
+        out: dict[str, Any] = {
+            "verdict": "pass" if self.passed else "fail",
+            "failing_requirement": self.first_failing,
+            "n_failing": len(self.failing),
+        }
         for c in self.checks:
             k = f"req.{c.requirement.key}"
-            out.update({f"{k}.value": c.value, f"{k}.margin": c.margin, f"{k}.margin_fraction": c.fraction,
-                        f"{k}.pass": int(c.passed), f"{k}.lower_bound": int(c.lower_bound)})
+            out.update(
+                {
+                    f"{k}.value": c.value,
+                    f"{k}.margin": c.margin,
+                    f"{k}.margin_fraction": c.fraction,
+                    f"{k}.pass": int(c.passed),
+                    f"{k}.lower_bound": int(c.lower_bound),
+                }
+            )
         return out
 
     def lines(self) -> list[str]:
         n = len(self.checks)
-        head = (f"requirements: PASS, all {n} met" if self.passed else
-                f"requirements: FAIL, {len(self.failing)} of {n} missed; first: {self.first_failing}")
+        head = (
+            f"requirements: PASS, all {n} met"
+            if self.passed
+            else f"requirements: FAIL, {len(self.failing)} of {n} missed; first: {self.first_failing}"
+        )
         return [head, *("  " + c.line() for c in self.checks)]
 
     def summary(self) -> dict[str, Any]:
-        return {"passed": self.passed, "first_failing": self.first_failing,
-                "checks": [{"requirement": c.requirement.key, "quantity": c.requirement.quantity,
-                            "sense": c.requirement.sense, "limit": c.requirement.limit, "unit": c.requirement.unit,
-                            "value": c.value, "margin": c.margin, "margin_fraction": c.fraction,
-                            "passed": c.passed, "lower_bound": c.lower_bound} for c in self.checks]}
+        return {
+            "passed": self.passed,
+            "first_failing": self.first_failing,
+            "checks": [
+                {
+                    "requirement": c.requirement.key,
+                    "quantity": c.requirement.quantity,
+                    "sense": c.requirement.sense,
+                    "limit": c.requirement.limit,
+                    "unit": c.requirement.unit,
+                    "value": c.value,
+                    "margin": c.margin,
+                    "margin_fraction": c.fraction,
+                    "passed": c.passed,
+                    "lower_bound": c.lower_bound,
+                }
+                for c in self.checks
+            ],
+        }
 
 
 def verdict(reqs: Requirements, quantities: Mapping[str, Any], bounds: Iterable[str] = ()) -> Verdict:
@@ -282,6 +353,9 @@ def _float(v: Any) -> float | None:
 def ranked(rows, reqs: Requirements):
     """The passing rows (a DataFrame of results with the verdict columns), best first by the
     objective; ties in sweep order."""
-    ok = rows[(rows["status"] == "ok") & (rows.get("verdict") == "pass")] if "verdict" in rows.columns \
+    ok = (
+        rows[(rows["status"] == "ok") & (rows.get("verdict") == "pass")]
+        if "verdict" in rows.columns
         else rows.iloc[0:0]
+    )
     return ok.sort_values([reqs.objective_quantity, "seq"], ascending=[not reqs.maximise, True], kind="mergesort")

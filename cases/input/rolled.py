@@ -34,7 +34,8 @@ def rolled_edge_ratio(inner_radius_m: float, outer_radius_m: float, pitch_m: flo
     return helix_length_per_turn_m(inner_radius_m, pitch_m) / helix_length_per_turn_m(outer_radius_m, pitch_m)
 
 
-def rolled_edge_thickness_m(root_thickness_m: float, inner_radius_m: float, outer_radius_m: float, pitch_m: float,
-                            basis: str = "normal") -> float:
+def rolled_edge_thickness_m(
+    root_thickness_m: float, inner_radius_m: float, outer_radius_m: float, pitch_m: float, basis: str = "normal"
+) -> float:
     """The default ``flight.edge_thickness_m``: root thickness x :func:`rolled_edge_ratio`."""
     return root_thickness_m * rolled_edge_ratio(inner_radius_m, outer_radius_m, pitch_m, basis)

@@ -66,6 +66,8 @@ def _preset_override(name: str, choices: tuple[str, ...], doc: str) -> Key:
 
 #: Every key of a case, by dotted name. Sources of the defaults are in
 #: ``cases/lx200.toml`` next to each value.
+# a hand-aligned data table (one key a line or two, its range and doc together): not formatted
+# fmt: off
 KEYS: dict[str, Key] = {
     k.name: k
     for k in (
@@ -273,8 +275,11 @@ KEYS: dict[str, Key] = {
                "stress pick the cheapest model and mesh whose two-level estimate meets it"),
     )
 }
+# fmt: on
 
 #: Keys of each entry of the optional ``[[duty]]`` array (a duty schedule).
+# a hand-aligned data table (one key a line or two, its range and doc together): not formatted
+# fmt: off
 DUTY_KEYS: dict[str, Key] = {
     k.name: k
     for k in (
@@ -284,11 +289,14 @@ DUTY_KEYS: dict[str, Key] = {
            doc="fraction of operating time; the shares sum to 1"),
     )
 }
+# fmt: on
 
 #: Keys of the optional ``[requirements]`` table (issue 25; ``cases.input.requirements``): a design
 #: check's limits, each with its unit in the name and its sense (``_min`` / ``_max``), and the
 #: settings of the quantities they compare. Sources of the shipped values:
 #: ``cases/sweep_design_check.toml``.
+# a hand-aligned data table (one key a line or two, its range and doc together): not formatted
+# fmt: off
 REQUIREMENT_KEYS: dict[str, Key] = {
     k.name: k
     for k in (
@@ -326,5 +334,6 @@ REQUIREMENT_KEYS: dict[str, Key] = {
                "(at the quantile), the largest mass flow or jam margin first"),
     )
 }
+# fmt: on
 
 SECTIONS: tuple[str, ...] = tuple(sorted({name.split(".")[0] for name in KEYS}))

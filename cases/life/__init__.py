@@ -34,7 +34,29 @@ from .loop import (
     state_from_inspection,
 )
 
-__all__ = ["CRITERIA", "JAM_CRITERIA", "SCENE", "SECONDS_PER_HOUR", "THICKNESS_DESCRIPTIONS", "Case",
-           "CriterionResult", "Inspection", "LifePrediction", "LifeProgress", "LifeRun", "Limits", "RunSetup",
-           "RunState", "Snapshot", "Step", "Tally", "checked", "jam_margins", "margins", "predict_life",
-           "run_design", "scene_choices", "state_from_inspection"]
+__all__ = [
+    "CRITERIA",
+    "JAM_CRITERIA",
+    "SCENE",
+    "SECONDS_PER_HOUR",
+    "THICKNESS_DESCRIPTIONS",
+    "Case",
+    "CriterionResult",
+    "Inspection",
+    "LifePrediction",
+    "LifeProgress",
+    "LifeRun",
+    "Limits",
+    "RunSetup",
+    "RunState",
+    "Snapshot",
+    "Step",
+    "Tally",
+    "checked",
+    "jam_margins",
+    "margins",
+    "predict_life",
+    "run_design",
+    "scene_choices",
+    "state_from_inspection",
+]

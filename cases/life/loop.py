@@ -94,9 +94,16 @@ def scene_choices(case: Case, choice=None, choices: dict | None = None) -> dict:
 
 
 # ---------------------------------------------------------------- the loop
-def predict_life(case: Case, *, inspection: Inspection | None = None, choice=None, choices: dict | None = None,
-                 keep_fields: bool = False, progress: bool = False,
-                 on_step: Callable[[Snapshot], None] | None = None) -> LifePrediction:
+def predict_life(
+    case: Case,
+    *,
+    inspection: Inspection | None = None,
+    choice=None,
+    choices: dict | None = None,
+    keep_fields: bool = False,
+    progress: bool = False,
+    on_step: Callable[[Snapshot], None] | None = None,
+) -> LifePrediction:
     """Predict when the flight of ``case`` fails, and by which criterion.
 
     ``inspection``: start from a measured state instead of a new flight. ``choice``: the operating
@@ -121,10 +128,18 @@ def predict_life(case: Case, *, inspection: Inspection | None = None, choice=Non
     for model in models.values():
         seconds.update({k: seconds.get(k, 0.0) for k in model.seconds_keys})
     seconds["mesh"] += time.perf_counter() - tm
-    setup = RunSetup(case=case, wm=wm, models=models, limits=Limits.from_case(case), radius_m=r,
-                     nominal_m=state.nominal_m, outer_radius_m=case["flight.outer_radius_m"], keep_fields=keep_fields,
-                     screen=case["life.screening"] and not keep_fields,
-                     active=tuple(c.name for s in active for c in s.criteria))
+    setup = RunSetup(
+        case=case,
+        wm=wm,
+        models=models,
+        limits=Limits.from_case(case),
+        radius_m=r,
+        nominal_m=state.nominal_m,
+        outer_radius_m=case["flight.outer_radius_m"],
+        keep_fields=keep_fields,
+        screen=case["life.screening"] and not keep_fields,
+        active=tuple(c.name for s in active for c in s.criteria),
+    )
     run = LifeRun(setup, state, seconds)
     with LifeProgress(progress, len(setup.active)) as bar:
         stop = run.run(bar, on_step)
@@ -149,8 +164,9 @@ class LifeRun:
         step = Step(self.setup, self.tally)
         snap = step.evaluate(wear, "start", "start")
         trips = {n: snap.hours for n in self.setup.active if snap.margins[n] <= 0.0}
-        return RunState(wear, snap, (snap,), trips, dict(step.refs),
-                        horizon_s=self.setup.case["life.max_hours"] * SECONDS_PER_HOUR)
+        return RunState(
+            wear, snap, (snap,), trips, dict(step.refs), horizon_s=self.setup.case["life.max_hours"] * SECONDS_PER_HOUR
+        )
 
     def run(self, progress: LifeProgress, on_step: Callable[[Snapshot], None] | None = None) -> str:
         """Step until every criterion has tripped or a reason to stop, then confirm the end with a solve;
@@ -190,8 +206,9 @@ class LifeRun:
         solved, each scene's latest solve as it was then; its history entries as they are now (a step's
         start solved later, to bracket a trip, stays solved)."""
         cp = min((self.checkpoints[sc] for sc in broken), key=lambda c: c.wear.time_s)
-        return RunState(cp.wear, cp.snap, tuple(history[:len(cp.history)]), cp.trips, cp.refs, cp.dt_prev,
-                        cp.horizon_s)
+        return RunState(
+            cp.wear, cp.snap, tuple(history[: len(cp.history)]), cp.trips, cp.refs, cp.dt_prev, cp.horizon_s
+        )
 
     def confirm_end(self) -> bool:
         """A solve at the state the run stopped at (always ``history[-1]``) of every scene it has none of
@@ -206,8 +223,9 @@ class LifeRun:
         if step.broken:
             self.state = self.rewound(step.broken, step.history)
             return False
-        self.state = RunState(st.wear, out, st.history[:-1] + (out,), st.trips, dict(step.refs), st.dt_prev,
-                              st.horizon_s)
+        self.state = RunState(
+            st.wear, out, st.history[:-1] + (out,), st.trips, dict(step.refs), st.dt_prev, st.horizon_s
+        )
         return True
 
     # -------------------------------------------------------- the result
@@ -220,20 +238,32 @@ class LifeRun:
         gov = min(trips, key=lambda n: trips[n]) if trips else None
         tally.seconds["total"] = time.perf_counter() - t_start
         setups = {sc: m.summary(history[0].result(sc)) for sc, m in setup.models.items()}
-        return LifePrediction(radius_m=setup.radius_m, nominal_thickness_m=limits.nominal_thickness_m,
-                              start_hours=history[0].hours, history=tuple(history), criteria=criteria,
-                              life_hours=trips.get(gov) if gov else None, governing_criterion=gov,
-                              stop_reason=stop, model=setup.models[scenes.primary().name].label,
-                              tolerance_hours=case["life.tolerance_hours"],
-                              limits={"min_thickness_fraction": case["failure.min_thickness_fraction"],
-                                      "allowable_stress_pa": limits.allowable_stress_pa,
-                                      "max_edge_recession_m": limits.max_edge_recession_m,
-                                      "max_tip_deflection_m": limits.max_tip_deflection_m},
-                              seconds=tally.seconds, evaluations=tally.evaluations,
-                              hardfacing_thickness_m=st.wear.hardfacing_m, thickness_basis=st.wear.thickness_basis,
-                              nominal_profile_m=setup.nominal_m,
-                              scene_setups={sc: v for sc, v in setups.items() if v is not None},
-                              solves={k: v for k, v in tally.solves.items() if v}, scene_solves=dict(tally.scene_solves))
+        return LifePrediction(
+            radius_m=setup.radius_m,
+            nominal_thickness_m=limits.nominal_thickness_m,
+            start_hours=history[0].hours,
+            history=tuple(history),
+            criteria=criteria,
+            life_hours=trips.get(gov) if gov else None,
+            governing_criterion=gov,
+            stop_reason=stop,
+            model=setup.models[scenes.primary().name].label,
+            tolerance_hours=case["life.tolerance_hours"],
+            limits={
+                "min_thickness_fraction": case["failure.min_thickness_fraction"],
+                "allowable_stress_pa": limits.allowable_stress_pa,
+                "max_edge_recession_m": limits.max_edge_recession_m,
+                "max_tip_deflection_m": limits.max_tip_deflection_m,
+            },
+            seconds=tally.seconds,
+            evaluations=tally.evaluations,
+            hardfacing_thickness_m=st.wear.hardfacing_m,
+            thickness_basis=st.wear.thickness_basis,
+            nominal_profile_m=setup.nominal_m,
+            scene_setups={sc: v for sc, v in setups.items() if v is not None},
+            solves={k: v for k, v in tally.solves.items() if v},
+            scene_solves=dict(tally.scene_solves),
+        )
 
 
 class LifeProgress:
@@ -244,8 +274,13 @@ class LifeProgress:
         if enabled:
             from tqdm import tqdm
 
-            self.bar = tqdm(total=100, unit="%", desc="life used", leave=True,
-                            bar_format="{l_bar}{bar}| {n:.0f}% [{elapsed}] {postfix}")
+            self.bar = tqdm(
+                total=100,
+                unit="%",
+                desc="life used",
+                leave=True,
+                bar_format="{l_bar}{bar}| {n:.0f}% [{elapsed}] {postfix}",
+            )
 
     def __enter__(self) -> LifeProgress:
         return self
@@ -260,8 +295,10 @@ class LifeProgress:
             return
         used = max(0.0, min(1.0, 1.0 - min(snap.margins.values())))
         self.bar.n = round(100 * used, 1)
-        self.bar.set_postfix_str(f"{snap.hours:,.0f} h, t_min {snap.min_thickness_m * 1e3:.2f} mm, "
-                                 f"{tripped}/{self.criteria} criteria tripped")
+        self.bar.set_postfix_str(
+            f"{snap.hours:,.0f} h, t_min {snap.min_thickness_m * 1e3:.2f} mm, "
+            f"{tripped}/{self.criteria} criteria tripped"
+        )
         self.bar.refresh()
 
 

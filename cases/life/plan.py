@@ -50,8 +50,10 @@ from ..input import adapters
 from ..input.errors import CaseError
 from ..input.loader import Case
 
-RULE = ("half the remaining hours to the replace-by hour, capped by plan.max_interval_hours "
-        "(API 510 / 570 half-life rule) and never past life.max_hours")
+RULE = (
+    "half the remaining hours to the replace-by hour, capped by plan.max_interval_hours "
+    "(API 510 / 570 half-life rule) and never past life.max_hours"
+)
 SECONDS_PER_HOUR = 3600.0
 _N = NormalDist()
 
@@ -63,7 +65,7 @@ class Plan:
     risk: float
     basis: str
     last_hours: float
-    replace_by_hours: float | None          # None: beyond the horizon (life.max_hours)
+    replace_by_hours: float | None  # None: beyond the horizon (life.max_hours)
     median_life_hours: float | None
     next_inspection_hours: float | None
     last_date: dt.date | None = None
@@ -71,9 +73,9 @@ class Plan:
     max_interval_hours: float | None = None
     narrowing: dict[str, Any] | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)
-    rate_sd_log: float | None = None      # the rate's ln spread (plan_from_rate), for the trend's band
+    rate_sd_log: float | None = None  # the rate's ln spread (plan_from_rate), for the trend's band
     rate_centre_log: float = 0.0
-    no_quantile: str | None = None        # why there is no replace-by hour when it is not the horizon
+    no_quantile: str | None = None  # why there is no replace-by hour when it is not the horizon
 
     @property
     def remaining_hours(self) -> float | None:
@@ -96,52 +98,83 @@ class Plan:
         """The answer in one sentence."""
         if self.replace_by_hours is None and self.no_quantile:
             life = f" (life {self.median_life_hours:,.0f} h at the case's rate)" if self.median_life_hours else ""
-            return (f"no replace-by hour at {_pct(self.risk)} risk: {self.no_quantile}{life}; next inspection by "
-                    f"{_when(self, self.next_inspection_hours)}")
+            return (
+                f"no replace-by hour at {_pct(self.risk)} risk: {self.no_quantile}{life}; next inspection by "
+                f"{_when(self, self.next_inspection_hours)}"
+            )
         if self.replace_by_hours is None:
-            return (f"no replacement needed within the horizon (life.max_hours) at {_pct(self.risk)} risk; "
-                    f"next inspection by {_when(self, self.next_inspection_hours)}")
+            return (
+                f"no replacement needed within the horizon (life.max_hours) at {_pct(self.risk)} risk; "
+                f"next inspection by {_when(self, self.next_inspection_hours)}"
+            )
         if self.remaining_hours <= 0:
             return f"replace now: the flight has reached its replace-by hour at {_pct(self.risk)} risk"
-        return (f"replace by {_when(self, self.replace_by_hours)} at {_pct(self.risk)} risk; "
-                f"next inspection by {_when(self, self.next_inspection_hours)}")
+        return (
+            f"replace by {_when(self, self.replace_by_hours)} at {_pct(self.risk)} risk; "
+            f"next inspection by {_when(self, self.next_inspection_hours)}"
+        )
 
     def lines(self) -> list[str]:
         """The plan as printed by ``flightlife life``."""
         out = [f"plan: {self.sentence()}"]
         rem = self.remaining_hours
         since = f", {rem:,.1f} h after the inspection at {self.last_hours:,.1f} h" if self.last_hours else ""
-        out.append("  replace-by hour: " + (f"{self.replace_by_hours:,.1f} h of operation since new{since}"
-                                             if rem is not None else "beyond life.max_hours")
-                   + f", the life's {_pct(self.risk)} quantile"
-                   + (f" (median {self.median_life_hours:,.1f} h)" if self.median_life_hours else ""))
+        out.append(
+            "  replace-by hour: "
+            + (
+                f"{self.replace_by_hours:,.1f} h of operation since new{since}"
+                if rem is not None
+                else "beyond life.max_hours"
+            )
+            + f", the life's {_pct(self.risk)} quantile"
+            + (f" (median {self.median_life_hours:,.1f} h)" if self.median_life_hours else "")
+        )
         out.append(f"  from: {self.basis}")
         if self.next_inspection_hours is not None:
             cap = f" (plan.max_interval_hours = {self.max_interval_hours:,.0f} h)" if self.max_interval_hours else ""
             out.append(f"  next inspection: {self.next_inspection_hours:,.1f} h since new: {RULE}{cap}")
         nw = self.narrowing
         if nw:
-            out.append(f"  expected value of it ({nw['survey']}): the rate's 90 % interval from x/{nw['factor90_now']:.3g} "
-                       f"to x/{nw['factor90_after']:.3g}, the replace-by hour to {nw['replace_by_after_hours']:,.1f} h "
-                       "if the rate is as estimated")
+            out.append(
+                f"  expected value of it ({nw['survey']}): the rate's 90 % interval from x/{nw['factor90_now']:.3g} "
+                f"to x/{nw['factor90_after']:.3g}, the replace-by hour to {nw['replace_by_after_hours']:,.1f} h "
+                "if the rate is as estimated"
+            )
         if self.last_date is None or not self.hours_per_week:
-            missing = [k for k, ok in (("a date column in the inspection file or plan.start_date", self.last_date),
-                                       ("plan.hours_per_week", self.hours_per_week)) if not ok]
+            missing = [
+                k
+                for k, ok in (
+                    ("a date column in the inspection file or plan.start_date", self.last_date),
+                    ("plan.hours_per_week", self.hours_per_week),
+                )
+                if not ok
+            ]
             out.append(f"  calendar dates: not given ({' and '.join(missing)} give them)")
         out += [f"  note: {n}" for n in self.notes]
         return out
 
     def summary(self) -> dict[str, Any]:
-        d = {"risk": self.risk, "basis": self.basis, "clock": "operating hours since new",
-             "last_inspection_hours": self.last_hours, "replace_by_hours": self.replace_by_hours,
-             "remaining_hours": self.remaining_hours, "median_life_hours": self.median_life_hours,
-             "next_inspection_hours": self.next_inspection_hours, "next_inspection_rule": RULE,
-             "max_interval_hours": self.max_interval_hours, "hours_per_week": self.hours_per_week,
-             "last_date": _iso(self.last_date), "replace_by_date": _iso(self.replace_by_date),
-             "next_inspection_date": _iso(self.next_inspection_date), "narrowing": self.narrowing,
-             "sentence": self.sentence(), "notes": list(self.notes),
-             "rate_sd_ln": self.rate_sd_log if self.rate_sd_log is None or math.isfinite(self.rate_sd_log) else None,
-             "rate_centre_ln": self.rate_centre_log}
+        d = {
+            "risk": self.risk,
+            "basis": self.basis,
+            "clock": "operating hours since new",
+            "last_inspection_hours": self.last_hours,
+            "replace_by_hours": self.replace_by_hours,
+            "remaining_hours": self.remaining_hours,
+            "median_life_hours": self.median_life_hours,
+            "next_inspection_hours": self.next_inspection_hours,
+            "next_inspection_rule": RULE,
+            "max_interval_hours": self.max_interval_hours,
+            "hours_per_week": self.hours_per_week,
+            "last_date": _iso(self.last_date),
+            "replace_by_date": _iso(self.replace_by_date),
+            "next_inspection_date": _iso(self.next_inspection_date),
+            "narrowing": self.narrowing,
+            "sentence": self.sentence(),
+            "notes": list(self.notes),
+            "rate_sd_ln": self.rate_sd_log if self.rate_sd_log is None or math.isfinite(self.rate_sd_log) else None,
+            "rate_centre_ln": self.rate_centre_log,
+        }
         return d
 
 
@@ -170,12 +203,14 @@ def start_date(case: Case, last_date: dt.date | None) -> dt.date | None:
     try:
         return dt.date.fromisoformat(str(raw).strip())
     except ValueError:
-        raise CaseError(f"plan.start_date = {raw!r}: allowed an ISO date YYYY-MM-DD (the day the flight "
-                        "entered service)") from None
+        raise CaseError(
+            f"plan.start_date = {raw!r}: allowed an ISO date YYYY-MM-DD (the day the flight entered service)"
+        ) from None
 
 
-def next_inspection(case: Case, last_hours: float, replace_by_hours: float | None,
-                    life_hours: float | None = None) -> float | None:
+def next_inspection(
+    case: Case, last_hours: float, replace_by_hours: float | None, life_hours: float | None = None
+) -> float | None:
     """``RULE``: half the hours to the replace-by hour (without one: to the life, where there is one),
     at most ``plan.max_interval_hours``, and never past ``life.max_hours``, the horizon the model was
     run to (a flight that outlives it is inspected at the horizon, not beyond what was simulated)."""
@@ -206,18 +241,24 @@ def fisher_information(case: Case, rate_case: Case, radii_m: np.ndarray, hours: 
     return float(np.sum(d * d)) / case["inspection.gauge_sigma_m"] ** 2
 
 
-def expected_narrowing(case: Case, rate_case: Case, sd_log: float, last_radii_m, at_hours: float,
-                       median_life_hours: float) -> dict[str, Any]:
+def expected_narrowing(
+    case: Case, rate_case: Case, sd_log: float, last_radii_m, at_hours: float, median_life_hours: float
+) -> dict[str, Any]:
     """What a survey at ``at_hours`` is expected to do to the rate's spread (module doc: Fisher
     information at the rate of ``rate_case``) and to the replace-by hour, if the rate is as estimated."""
     radii, survey = survey_radii(case, last_radii_m)
     info = fisher_information(case, rate_case, radii, at_hours)
-    sd_after = 1.0 / math.sqrt(sd_log ** -2 + info)
+    sd_after = 1.0 / math.sqrt(sd_log**-2 + info)
     z = _N.inv_cdf(1 - case["plan.risk"])
-    return {"survey": survey, "at_hours": at_hours, "sd_ln_now": sd_log, "sd_ln_after": sd_after,
-            "factor90_now": math.exp(1.6448536269514722 * sd_log),
-            "factor90_after": math.exp(1.6448536269514722 * sd_after),
-            "replace_by_after_hours": max(at_hours, median_life_hours * math.exp(-z * sd_after))}
+    return {
+        "survey": survey,
+        "at_hours": at_hours,
+        "sd_ln_now": sd_log,
+        "sd_ln_after": sd_after,
+        "factor90_now": math.exp(1.6448536269514722 * sd_log),
+        "factor90_after": math.exp(1.6448536269514722 * sd_after),
+        "replace_by_after_hours": max(at_hours, median_life_hours * math.exp(-z * sd_after)),
+    }
 
 
 def prior_spread(u, run_value: float) -> tuple[float, float] | None:
@@ -230,9 +271,18 @@ def prior_spread(u, run_value: float) -> tuple[float, float] | None:
     return math.log(p["median"] / run_value), math.log(p["factor_95"]) / 1.959963984540054
 
 
-def plan_from_rate(case: Case, *, life_hours: float | None, last_hours: float, sd_log: float | None,
-                   basis: str, rate_case: Case, last_radii_m: np.ndarray | None = None,
-                   last_date: dt.date | None = None, centre_log: float = 0.0) -> Plan:
+def plan_from_rate(
+    case: Case,
+    *,
+    life_hours: float | None,
+    last_hours: float,
+    sd_log: float | None,
+    basis: str,
+    rate_case: Case,
+    last_radii_m: np.ndarray | None = None,
+    last_date: dt.date | None = None,
+    centre_log: float = 0.0,
+) -> Plan:
     """The plan when only the rate is uncertain (module doc): ln s normal, mean ``centre_log``
     (relative to the rate the run used, 0 for a fit) and sd ``sd_log``; ``life_hours``: the life
     at the rate the run used (``rate_case``'s)."""
@@ -247,8 +297,10 @@ def plan_from_rate(case: Case, *, life_hours: float | None, last_hours: float, s
     else:
         median = life_hours * math.exp(-centre_log)
         if not spread:
-            notes.append("the rate has no spread to take a quantile of (no inspection with wear, and the case "
-                         "gives the rate no lognormal prior); --samples for the other inputs")
+            notes.append(
+                "the rate has no spread to take a quantile of (no inspection with wear, and the case "
+                "gives the rate no lognormal prior); --samples for the other inputs"
+            )
         else:
             rb = max(last_hours, median * math.exp(-z * sd_log))
             if rb > case["life.max_hours"]:
@@ -257,31 +309,59 @@ def plan_from_rate(case: Case, *, life_hours: float | None, last_hours: float, s
     narrowing = None
     if rb is not None and nxt > last_hours and spread:
         narrowing = expected_narrowing(case, rate_case, sd_log, last_radii_m, nxt, median)
-    return Plan(risk=risk, basis=basis, last_hours=last_hours, replace_by_hours=rb, median_life_hours=median,
-                next_inspection_hours=nxt, last_date=date0, hours_per_week=hpw,
-                max_interval_hours=case["plan.max_interval_hours"], narrowing=narrowing, notes=tuple(notes),
-                rate_sd_log=sd_log, rate_centre_log=centre_log,
-                no_quantile=None if spread or life_hours is None else "the wear rate has no stated spread")
+    return Plan(
+        risk=risk,
+        basis=basis,
+        last_hours=last_hours,
+        replace_by_hours=rb,
+        median_life_hours=median,
+        next_inspection_hours=nxt,
+        last_date=date0,
+        hours_per_week=hpw,
+        max_interval_hours=case["plan.max_interval_hours"],
+        narrowing=narrowing,
+        notes=tuple(notes),
+        rate_sd_log=sd_log,
+        rate_centre_log=centre_log,
+        no_quantile=None if spread or life_hours is None else "the wear rate has no stated spread",
+    )
 
 
-def plan_from_draws(case: Case, lives_hours: Sequence[float | None], *, last_hours: float, basis: str,
-                    last_date: dt.date | None = None, narrowing: dict | None = None) -> Plan:
+def plan_from_draws(
+    case: Case,
+    lives_hours: Sequence[float | None],
+    *,
+    last_hours: float,
+    basis: str,
+    last_date: dt.date | None = None,
+    narrowing: dict | None = None,
+) -> Plan:
     """The plan from a sample of lives (hours since new; None: beyond the horizon)."""
     risk = case["plan.risk"]
     x = np.sort(np.array([np.inf if v is None else float(v) for v in lives_hours]))
     notes = []
     if x.size * risk < 1:
-        notes.append(f"{x.size} draws resolve no quantile below {1 / x.size:.3g}: the replace-by hour is the "
-                     f"smallest draw, an optimistic bound at risk {risk:g}; run --samples {math.ceil(10 / risk)} "
-                     "for about ten draws below it")
+        notes.append(
+            f"{x.size} draws resolve no quantile below {1 / x.size:.3g}: the replace-by hour is the "
+            f"smallest draw, an optimistic bound at risk {risk:g}; run --samples {math.ceil(10 / risk)} "
+            "for about ten draws below it"
+        )
     q = float(np.quantile(x, risk, method="inverted_cdf"))
     med = float(np.quantile(x, 0.5, method="inverted_cdf"))
     rb = max(last_hours, q) if math.isfinite(q) else None
-    return Plan(risk=risk, basis=basis, last_hours=last_hours, replace_by_hours=rb,
-                median_life_hours=med if math.isfinite(med) else None,
-                next_inspection_hours=next_inspection(case, last_hours, rb),
-                last_date=start_date(case, last_date), hours_per_week=case["plan.hours_per_week"],
-                max_interval_hours=case["plan.max_interval_hours"], narrowing=narrowing, notes=tuple(notes))
+    return Plan(
+        risk=risk,
+        basis=basis,
+        last_hours=last_hours,
+        replace_by_hours=rb,
+        median_life_hours=med if math.isfinite(med) else None,
+        next_inspection_hours=next_inspection(case, last_hours, rb),
+        last_date=start_date(case, last_date),
+        hours_per_week=case["plan.hours_per_week"],
+        max_interval_hours=case["plan.max_interval_hours"],
+        narrowing=narrowing,
+        notes=tuple(notes),
+    )
 
 
 def rate_key(case: Case) -> str:
@@ -297,22 +377,43 @@ def life_plan(case: Case, pred, restart=None) -> Plan:
     if restart is not None:
         fit, last = restart.fit, restart.items[-1]
         n = len(restart.items)
-        basis = (f"the rate fitted to {n} inspection{'s' if n != 1 else ''} ({fit.method}, sd of ln {fit.key} "
-                 f"{fit.sd_log:.3g}); every trip scales as 1 / rate")
-        return plan_from_rate(case, life_hours=pred.life_hours, last_hours=last.operating_hours, sd_log=fit.sd_log,
-                              basis=basis, rate_case=restart.case, last_radii_m=last.radius_m, last_date=last.date)
+        basis = (
+            f"the rate fitted to {n} inspection{'s' if n != 1 else ''} ({fit.method}, sd of ln {fit.key} "
+            f"{fit.sd_log:.3g}); every trip scales as 1 / rate"
+        )
+        return plan_from_rate(
+            case,
+            life_hours=pred.life_hours,
+            last_hours=last.operating_hours,
+            sd_log=fit.sd_log,
+            basis=basis,
+            rate_case=restart.case,
+            last_radii_m=last.radius_m,
+            last_date=last.date,
+        )
     from ..input.distributions import parse_uncertainty
 
     key = rate_key(case)
     prior = next((u for u in parse_uncertainty(dict(case.uncertainty), case.values) if u.key == key), None)
     spread = prior_spread(prior, case[key]) if prior is not None else None
     if spread is None:
-        basis = (f"no spread: the case's [uncertainty] gives {key} no lognormal prior and there is no inspection "
-                 "(--samples for the other inputs)")
+        basis = (
+            f"no spread: the case's [uncertainty] gives {key} no lognormal prior and there is no inspection "
+            "(--samples for the other inputs)"
+        )
         centre, sd = 0.0, None
     else:
         centre, sd = spread
-        basis = (f"{key}'s prior only ({prior.describe()}), no inspection yet; every trip scales as 1 / rate; "
-                 "--samples adds the other uncertain inputs")
-    return plan_from_rate(case, life_hours=pred.life_hours, last_hours=pred.start_hours or 0.0, sd_log=sd,
-                          basis=basis, rate_case=case.deterministic(), centre_log=centre)
+        basis = (
+            f"{key}'s prior only ({prior.describe()}), no inspection yet; every trip scales as 1 / rate; "
+            "--samples adds the other uncertain inputs"
+        )
+    return plan_from_rate(
+        case,
+        life_hours=pred.life_hours,
+        last_hours=pred.start_hours or 0.0,
+        sd_log=sd,
+        basis=basis,
+        rate_case=case.deterministic(),
+        centre_log=centre,
+    )

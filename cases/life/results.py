@@ -45,7 +45,7 @@ SCENE: Mapping[str, str] = _SceneOf()
 THICKNESS_DESCRIPTIONS = {
     "normal": "sheet thickness normal to the carrying face (flight.thickness_basis = 'normal'; as a gauge reads it)",
     "axial": "axial thickness, the carrying face's height above the underside along the screw axis "
-             "(flight.thickness_basis = 'axial')",
+    "(flight.thickness_basis = 'axial')",
 }
 SECONDS_PER_HOUR = 3600.0
 
@@ -71,15 +71,15 @@ class Snapshot:
     carry their latest solve's values, ``cases.scenes.screening``, or an exact value that needs none)."""
 
     hours: float
-    thickness_m: np.ndarray           # remaining, on LifePrediction.radius_m (LifePrediction.thickness_basis)
-    depth_m: np.ndarray               # worn depth normal to the carrying face
-    hardfacing_left_m: np.ndarray     # remaining hardfacing (zeros without a layer), same basis
-    min_thickness_m: float            # the thinnest point, same basis
-    effective_outer_radius_m: float   # of the wear state: where the remaining thickness reaches zero
-    results: dict                     # scene name -> its result (the operating scene's: a Structure)
+    thickness_m: np.ndarray  # remaining, on LifePrediction.radius_m (LifePrediction.thickness_basis)
+    depth_m: np.ndarray  # worn depth normal to the carrying face
+    hardfacing_left_m: np.ndarray  # remaining hardfacing (zeros without a layer), same basis
+    min_thickness_m: float  # the thinnest point, same basis
+    effective_outer_radius_m: float  # of the wear state: where the remaining thickness reaches zero
+    results: dict  # scene name -> its result (the operating scene's: a Structure)
     margins: dict
-    kind: str = "step"                # "step", "start" or "trip:<criterion>"
-    solved: frozenset = frozenset()   # the scenes solved here (not carried from an earlier solve)
+    kind: str = "step"  # "step", "start" or "trip:<criterion>"
+    solved: frozenset = frozenset()  # the scenes solved here (not carried from an earlier solve)
 
     def __getattr__(self, name: str):
         return _by_scene(self.__dict__.get("results", {}), name)
@@ -113,7 +113,7 @@ class Snapshot:
 class CriterionResult:
     name: str
     limit: str
-    trip_hours: float | None          # None: not reached (see LifePrediction.stop_reason)
+    trip_hours: float | None  # None: not reached (see LifePrediction.stop_reason)
     final_margin: float
 
 
@@ -122,10 +122,10 @@ class LifePrediction:
     """The result of :func:`predict_life`."""
 
     radius_m: np.ndarray
-    nominal_thickness_m: float        # the new flight's (at the root for a helicoid form)
+    nominal_thickness_m: float  # the new flight's (at the root for a helicoid form)
     start_hours: float
     history: tuple[Snapshot, ...]
-    criteria: dict                    # name -> CriterionResult
+    criteria: dict  # name -> CriterionResult
     life_hours: float | None
     governing_criterion: str | None
     stop_reason: str
@@ -135,7 +135,7 @@ class LifePrediction:
     seconds: dict = field(default_factory=dict)
     evaluations: int = 0
     hardfacing_thickness_m: float = 0.0  # overlay of the new flight (0: none)
-    thickness_basis: str = "normal"      # how every thickness above is read: "normal" (the sheet) or "axial"
+    thickness_basis: str = "normal"  # how every thickness above is read: "normal" (the sheet) or "axial"
     nominal_profile_m: np.ndarray | None = None  # the new flight's thickness on radius_m
     scene_setups: dict = field(default_factory=dict)  # scene -> its set-up and model (``prediction.<scene>``)
     solves: dict = field(default_factory=dict)  # why each structural evaluation ran (cases.scenes.screening)
@@ -169,8 +169,10 @@ class LifePrediction:
             "remaining_hours": self.remaining_hours,
             "start_hours": self.start_hours,
             "governing_criterion": self.governing_criterion,
-            "criteria": {n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit,
-                             "scene": SCENE[n]} for n, c in self.criteria.items()},
+            "criteria": {
+                n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit, "scene": SCENE[n]}
+                for n, c in self.criteria.items()
+            },
             "scenes": self.scenes(),
             "stop_reason": self.stop_reason,
             "model": self.model,
@@ -187,19 +189,30 @@ class LifePrediction:
         """Per scene: its criteria (trip, final margin, limit), the first to trip, and its set-up."""
         out = {}
         for scene in dict.fromkeys(SCENE[n] for n in self.criteria):
-            crit = {n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit}
-                    for n, c in self.criteria.items() if SCENE[n] == scene}
+            crit = {
+                n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit}
+                for n, c in self.criteria.items()
+                if SCENE[n] == scene
+            }
             trips = {n: c["trip_hours"] for n, c in crit.items() if c["trip_hours"] is not None}
-            out[scene] = {"criteria": crit, "first_trip": min(trips, key=lambda n: trips[n]) if trips else None,
-                          "first_trip_hours": min(trips.values()) if trips else None}
+            out[scene] = {
+                "criteria": crit,
+                "first_trip": min(trips, key=lambda n: trips[n]) if trips else None,
+                "first_trip_hours": min(trips.values()) if trips else None,
+            }
         for scene, setup in self.scene_setups.items():
             out[scene].update(setup)
         return out
 
     def row(self) -> dict:
         """One flat row (for sweeps)."""
-        out = {"life_hours": self.life_hours, "governing_criterion": self.governing_criterion,
-               "remaining_hours": self.remaining_hours, "stop_reason": self.stop_reason, "model": self.model}
+        out = {
+            "life_hours": self.life_hours,
+            "governing_criterion": self.governing_criterion,
+            "remaining_hours": self.remaining_hours,
+            "stop_reason": self.stop_reason,
+            "model": self.model,
+        }
         for n, c in self.criteria.items():
             out[f"trip_hours.{n}"] = c.trip_hours
             out[f"margin.{n}"] = c.final_margin

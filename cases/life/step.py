@@ -79,10 +79,18 @@ class RunSetup:
         for sc, model in self.models.items():
             m.update(model.margins(self.limits, wear, results[sc]))
         hours = st.time_s / SECONDS_PER_HOUR
-        return Snapshot(hours=hours, thickness_m=t_left, depth_m=st.depth_m.copy(),
-                        hardfacing_left_m=st.hardfacing_left_m, min_thickness_m=float(t_left.min()),
-                        effective_outer_radius_m=st.effective_outer_radius_m, results=results,
-                        margins=checked(m, hours), kind=kind, solved=solved)
+        return Snapshot(
+            hours=hours,
+            thickness_m=t_left,
+            depth_m=st.depth_m.copy(),
+            hardfacing_left_m=st.hardfacing_left_m,
+            min_thickness_m=float(t_left.min()),
+            effective_outer_radius_m=st.effective_outer_radius_m,
+            results=results,
+            margins=checked(m, hours),
+            kind=kind,
+            solved=solved,
+        )
 
 
 @dataclass
@@ -135,8 +143,14 @@ class Step:
         self._snap = value
 
     # -------------------------------------------------------- evaluations
-    def evaluate(self, st: ThicknessState, kind: str = "step", why: str = "root finding",
-                 scenes: tuple[str, ...] | None = None, base: Snapshot | None = None) -> Snapshot:
+    def evaluate(
+        self,
+        st: ThicknessState,
+        kind: str = "step",
+        why: str = "root finding",
+        scenes: tuple[str, ...] | None = None,
+        base: Snapshot | None = None,
+    ) -> Snapshot:
         """The ``scenes`` solved on ``st`` (default every one; ``why``: cases.scenes.screening.REASONS), each other
         scene's values carried from ``base`` (default: its latest solve); each solve ahead of its scene's
         latest checks that scene's bound (a broken one sets ``broken``) and becomes the scene's ref."""
@@ -154,8 +168,11 @@ class Step:
         # a trip behind a scene's latest solve neither checks its bound nor replaces it (the bound runs forward)
         ahead = [sc for sc in scenes if sc not in self.refs or out.hours >= self.refs[sc].hours]
         if run.screen and not tally.full:
-            self.broken = tuple(sc for sc in ahead if sc in self.refs
-                                and not run.models[sc].bound_holds(self.refs[sc], out, run.radius_m))
+            self.broken = tuple(
+                sc
+                for sc in ahead
+                if sc in self.refs and not run.models[sc].bound_holds(self.refs[sc], out, run.radius_m)
+            )
             if self.broken:
                 tally.solves[why] -= 1  # counted as the violation (the counts add up to the evaluations)
                 tally.solves["bound violated"] += 1  # from here on every step is solved
@@ -171,8 +188,9 @@ class Step:
         self.tally.scene_solves[scene] += model.counts(res)
         return res
 
-    def carried(self, st: ThicknessState, kind: str = "step", exact: dict | None = None,
-                keep: Snapshot | None = None) -> Snapshot:
+    def carried(
+        self, st: ThicknessState, kind: str = "step", exact: dict | None = None, keep: Snapshot | None = None
+    ) -> Snapshot:
         """The wear state ``st`` with each scene's values from its latest solve (not solved here; ``exact``:
         a scene's exact values instead, where it needs no solve; ``keep``: a snapshot of ``st`` whose solved
         scenes, and exact values, are kept)."""
@@ -191,8 +209,9 @@ class Step:
     def bound_margins(self, st: ThicknessState, prepared: dict) -> dict:
         """Every margin of ``st`` with each scene's demands at their bound from its latest solve."""
         run = self.setup
-        results = {sc: m.bound(self.refs[sc], prepared[sc], st.thickness_left_m, run.radius_m)
-                   for sc, m in run.models.items()}
+        results = {
+            sc: m.bound(self.refs[sc], prepared[sc], st.thickness_left_m, run.radius_m) for sc, m in run.models.items()
+        }
         return run.snapshot(st, results, "step", frozenset(run.scenes)).margins
 
     def next_snapshot(self, new_state: ThicknessState) -> Snapshot:
@@ -205,15 +224,26 @@ class Step:
         prepared = {sc: m.prepare(run.radius_m, new_state.thickness_left_m) for sc, m in run.models.items()}
         open_criteria = [n for n in run.active if n not in self.trips]
         bounded = self.bound_margins(new_state, prepared)
-        want = tuple(sc for sc in run.scenes if any(bounded[n] <= screening.TRIP_MARGIN for n in open_criteria
-                                                    if scene_of(n) == sc and criterion(n).structural))
+        want = tuple(
+            sc
+            for sc in run.scenes
+            if any(
+                bounded[n] <= screening.TRIP_MARGIN
+                for n in open_criteria
+                if scene_of(n) == sc and criterion(n).structural
+            )
+        )
         exact = {sc: e for sc, m in run.models.items() if (e := m.exact(prepared[sc])) is not None}
         carried = self.carried(new_state, exact=exact)
         if not want:
             return carried
         end = self.evaluate(new_state, why="margin could trip", scenes=want, base=carried)
-        redo = tuple(sc for sc in want if not self.snap.solved_in(sc) and any(
-            end.margins[n] <= 0.0 for n in open_criteria if scene_of(n) == sc and criterion(n).structural))
+        redo = tuple(
+            sc
+            for sc in want
+            if not self.snap.solved_in(sc)
+            and any(end.margins[n] <= 0.0 for n in open_criteria if scene_of(n) == sc and criterion(n).structural)
+        )
         if redo and not self.broken:
             # a structural trip in the step: its start solved too (that scene), so the root finding starts
             # from solved margins at both ends (as the full loop's); no trip, no solve there
@@ -243,8 +273,9 @@ class Step:
     def stop_reason(self) -> str | None:
         """Why the run stops before this step, if it does."""
         st = self.start
-        ended = next((criterion(n).ends_run for n in self.setup.active
-                      if n in self.trips and criterion(n).ends_run), None)
+        ended = next(
+            (criterion(n).ends_run for n in self.setup.active if n in self.trips and criterion(n).ends_run), None
+        )
         if ended:
             return ended
         if st.wear.time_s >= st.horizon_s * (1 - 1e-12):
@@ -286,8 +317,7 @@ class Step:
             self.history.append(new)
         horizon = self.start.horizon_s
         if found and len(self.trips) == len(found):  # the governing criterion just tripped
-            horizon = min(horizon, self.setup.case["life.horizon_factor"] * min(self.trips.values())
-                          * SECONDS_PER_HOUR)
+            horizon = min(horizon, self.setup.case["life.horizon_factor"] * min(self.trips.values()) * SECONDS_PER_HOUR)
         return RunState(new_state, new, tuple(self.history), dict(self.trips), dict(self.refs), dt, horizon)
 
 
@@ -318,24 +348,29 @@ def locate(step: Step, name: str, b: Snapshot) -> tuple[float, Snapshot]:
     t_a, t_b = step.start.wear.time_s, b.hours * SECONDS_PER_HOUR
     trials = Trials(step, name, b)
     if not criterion(name).structural:
-        root = t_b if b.margins[name] == 0.0 else screening.bisect(
-            trials.geometric_margin, t_a, t_b, step.setup.tol_s * screening.GEOMETRIC_XTOL)
+        root = (
+            t_b
+            if b.margins[name] == 0.0
+            else screening.bisect(trials.geometric_margin, t_a, t_b, step.setup.tol_s * screening.GEOMETRIC_XTOL)
+        )
         # a solve of every scene confirms it (and checks each scene's bound); at the step's end, of
         # those not solved there already
         at_end = root == t_b
         missing = tuple(sc for sc in step.setup.scenes if not (at_end and b.solved_in(sc)))
         if not missing:
             return root, replace(b, kind=trials.kind)
-        return root, step.evaluate(trials.state(root), kind=trials.kind, why="trip confirmation",
-                                   scenes=missing, base=b if at_end else None)
+        return root, step.evaluate(
+            trials.state(root), kind=trials.kind, why="trip confirmation", scenes=missing, base=b if at_end else None
+        )
     # a bracketed root finder needs f(a) > 0 >= f(b): the two step snapshots give both ends
     # for free (wear.roots.bracketed_root: no scipy.optimize import, ~0.2 s of a cold start)
-    root = t_b if b.margins[name] == 0.0 else bracketed_root(trials.linearised, t_a, t_b, step.setup.tol_s,
-                                                             4 * np.finfo(float).eps)
+    root = (
+        t_b
+        if b.margins[name] == 0.0
+        else bracketed_root(trials.linearised, t_a, t_b, step.setup.tol_s, 4 * np.finfo(float).eps)
+    )
     snap = trials.snapshot(root)
     return root, snap if snap.kind == trials.kind else replace(snap, kind=trials.kind)
-
-
 
 
 def step_bound(case, limits: Limits, fastest_rate: float, history: list, trips: dict, dt_prev: float) -> float:
@@ -347,8 +382,10 @@ def step_bound(case, limits: Limits, fastest_rate: float, history: list, trips: 
     last step, and a step grows at most STEP_GROWTH-fold. The wear itself is integrated
     exactly whatever the step (``wear.evolution``); steps only bracket the trips.
     """
-    bounds = [dt_prev * STEP_GROWTH,
-              case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_rate]
+    bounds = [
+        dt_prev * STEP_GROWTH,
+        case["life.max_thickness_step_fraction"] * limits.nominal_thickness_m / fastest_rate,
+    ]
     steps = [s for s in history if s.kind in ("step", "start")]
     for name in steps[-1].margins:  # every criterion of the active scenes
         # a structural margin's trend: from its scene's solves, not from its bound
@@ -382,8 +419,9 @@ class Trials:
 
     def snapshot(self, t_s: float) -> Snapshot:
         if t_s not in self.solved:  # the trip's scene solved, the other's values the step start's
-            self.solved[t_s] = self.step.evaluate(self.state(t_s), kind=self.kind, scenes=(str(scene_of(self.name)),),
-                                                  base=self.step.snap)
+            self.solved[t_s] = self.step.evaluate(
+                self.state(t_s), kind=self.kind, scenes=(str(scene_of(self.name)),), base=self.step.snap
+            )
         return self.solved[t_s]
 
     def linearised(self, t_s: float) -> float:

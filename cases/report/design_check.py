@@ -36,19 +36,25 @@ class DesignCheck:
     n_designs: int
     n_pass: int
     n_fail: int
-    n_not_run: int                          # error or pending: no verdict
-    missed: dict[str, int]                  # requirement -> designs missing it
-    first: dict[str, int]                   # requirement -> designs for which it fails first
-    ranked: Any                             # DataFrame of the passing designs, best first
+    n_not_run: int  # error or pending: no verdict
+    missed: dict[str, int]  # requirement -> designs missing it
+    first: dict[str, int]  # requirement -> designs for which it fails first
+    ranked: Any  # DataFrame of the passing designs, best first
 
     def summary(self, reqs: Requirements, keys: Sequence[str]) -> dict[str, Any]:
         cols = ["design_id", "label", *keys, reqs.objective_quantity, *_quantities(self.ranked, reqs)]
         rows = self.ranked[[c for c in dict.fromkeys(cols) if c in self.ranked.columns]]
-        return {"requirements": reqs.as_dict(), "objective": reqs.objective_label(),
-                "n_designs": self.n_designs, "n_pass": self.n_pass, "n_fail": self.n_fail,
-                "n_not_run": self.n_not_run, "missed_by_requirement": self.missed,
-                "first_failing_by_requirement": self.first,
-                "ranked": json.loads(rows.to_json(orient="records"))}
+        return {
+            "requirements": reqs.as_dict(),
+            "objective": reqs.objective_label(),
+            "n_designs": self.n_designs,
+            "n_pass": self.n_pass,
+            "n_fail": self.n_fail,
+            "n_not_run": self.n_not_run,
+            "missed_by_requirement": self.missed,
+            "first_failing_by_requirement": self.first,
+            "ranked": json.loads(rows.to_json(orient="records")),
+        }
 
 
 def _quantities(df, reqs: Requirements) -> list[str]:
@@ -58,12 +64,20 @@ def _quantities(df, reqs: Requirements) -> list[str]:
 def evaluate(df, reqs: Requirements) -> DesignCheck:
     """Counts and ranking from a results DataFrame (``cases.sweep.store.read_results``)."""
     done = df[(df["status"] == "ok") & df["verdict"].notna()] if "verdict" in df.columns else df.iloc[0:0]
-    missed = {r.key: int((done[f"req.{r.key}.pass"] == 0).sum()) if f"req.{r.key}.pass" in done else 0
-              for r in reqs.items}
+    missed = {
+        r.key: int((done[f"req.{r.key}.pass"] == 0).sum()) if f"req.{r.key}.pass" in done else 0 for r in reqs.items
+    }
     first = {r.key: int((done["failing_requirement"] == r.key).sum()) if len(done) else 0 for r in reqs.items}
     n_pass = int((done["verdict"] == "pass").sum()) if len(done) else 0
-    return DesignCheck(n_designs=len(df), n_pass=n_pass, n_fail=len(done) - n_pass,
-                       n_not_run=len(df) - len(done), missed=missed, first=first, ranked=ranked(done, reqs))
+    return DesignCheck(
+        n_designs=len(df),
+        n_pass=n_pass,
+        n_fail=len(done) - n_pass,
+        n_not_run=len(df) - len(done),
+        missed=missed,
+        first=first,
+        ranked=ranked(done, reqs),
+    )
 
 
 def _atomic_write(path: Path, write) -> Path:
@@ -82,14 +96,18 @@ def write_results_csv(df, out_dir: str | Path) -> Path:
     return _atomic_write(Path(out_dir) / "results.csv", lambda p: df.to_csv(p, index=False))
 
 
-def write_design_check(df, reqs: Requirements, keys: Sequence[str], out_dir: str | Path,
-                       plots: bool = True) -> tuple[DesignCheck, list[Path]]:
+def write_design_check(
+    df, reqs: Requirements, keys: Sequence[str], out_dir: str | Path, plots: bool = True
+) -> tuple[DesignCheck, list[Path]]:
     """Write ``ranked.csv``, ``design_check.json`` and (``plots``) ``design_check.png``."""
     out = Path(out_dir)
     dc = evaluate(df, reqs)
-    written = [_atomic_write(out / "ranked.csv", lambda p: dc.ranked.to_csv(p, index=False)),
-               _atomic_write(out / "design_check.json",
-                             lambda p: p.write_text(json.dumps(dc.summary(reqs, keys), indent=2) + "\n"))]
+    written = [
+        _atomic_write(out / "ranked.csv", lambda p: dc.ranked.to_csv(p, index=False)),
+        _atomic_write(
+            out / "design_check.json", lambda p: p.write_text(json.dumps(dc.summary(reqs, keys), indent=2) + "\n")
+        ),
+    ]
     if plots:
         from .sweep_plots import design_check
 
@@ -116,17 +134,21 @@ def _short(column: str) -> str:
 
 def report_lines(dc: DesignCheck, reqs: Requirements, keys: Sequence[str], shown: int = SHOWN) -> list[str]:
     """The design check's answer as text: counts, failures per requirement, the ranked designs."""
-    lines = [f"design check: {dc.n_designs} designs, {dc.n_pass} pass, {dc.n_fail} fail"
-             + (f", {dc.n_not_run} without a verdict (did not run)" if dc.n_not_run else ""),
-             "requirements: " + "; ".join(r.describe() for r in reqs.items)]
+    lines = [
+        f"design check: {dc.n_designs} designs, {dc.n_pass} pass, {dc.n_fail} fail"
+        + (f", {dc.n_not_run} without a verdict (did not run)" if dc.n_not_run else ""),
+        "requirements: " + "; ".join(r.describe() for r in reqs.items),
+    ]
     lines.append(f"{'requirement':24s} {'designs missing it':>18s} {'fails first':>12s}")
     for r in reqs.items:
         lines.append(f"{r.key:24s} {dc.missed[r.key]:18d} {dc.first[r.key]:12d}")
     if dc.ranked.empty:
         lines.append("no design meets every requirement")
         return lines
-    lines.append(f"passing designs ranked by {reqs.objective_label()}"
-                 + (f"; the best {shown} of {len(dc.ranked)} (all in ranked.csv)" if len(dc.ranked) > shown else ""))
+    lines.append(
+        f"passing designs ranked by {reqs.objective_label()}"
+        + (f"; the best {shown} of {len(dc.ranked)} (all in ranked.csv)" if len(dc.ranked) > shown else "")
+    )
     qty = [q for q in _quantities(dc.ranked, reqs)]
     cols = [*keys, *qty]
     head = ["rank", "design", *[_short(c) for c in cols], "tightest"]

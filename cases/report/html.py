@@ -101,9 +101,19 @@ def _is_num(s: str) -> bool:
 
 def render(title: str, sentence: str, sections: Sequence[Section], meta: str = "") -> str:
     """The HTML text of a report."""
-    parts = ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
-             f"<title>{_e(title)}</title>", f"<style>{STYLE}</style>", f"<script>{CHECK_SCRIPT}</script>",
-             "</head>", "<body>", f"<h1>{_e(title)}</h1>", f'<p class="answer">{_e(sentence)}</p>']
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en">',
+        "<head>",
+        '<meta charset="utf-8">',
+        f"<title>{_e(title)}</title>",
+        f"<style>{STYLE}</style>",
+        f"<script>{CHECK_SCRIPT}</script>",
+        "</head>",
+        "<body>",
+        f"<h1>{_e(title)}</h1>",
+        f'<p class="answer">{_e(sentence)}</p>',
+    ]
     if meta:
         parts.append(f'<p class="meta">{_e(meta)}</p>')
     for sec in sections:
@@ -120,12 +130,18 @@ def _block(b) -> str:
         return f"<p>{_e(b.text)}</p>"
     if isinstance(b, Figure):
         data = base64.b64encode(b.png).decode("ascii")
-        return (f'<figure><img src="data:image/png;base64,{data}" alt="{_e(b.caption)}">'
-                f"<figcaption>{_e(b.caption)}</figcaption></figure>")
+        return (
+            f'<figure><img src="data:image/png;base64,{data}" alt="{_e(b.caption)}">'
+            f"<figcaption>{_e(b.caption)}</figcaption></figure>"
+        )
     if isinstance(b, Table):
         head = "".join(f"<th>{_e(h)}</th>" for h in b.header)
-        rows = "".join("<tr>" + "".join(f'<td class="num">{_e(c)}</td>' if _is_num(str(c)) else f"<td>{_e(c)}</td>"
-                                        for c in r) + "</tr>" for r in b.rows)
+        rows = "".join(
+            "<tr>"
+            + "".join(f'<td class="num">{_e(c)}</td>' if _is_num(str(c)) else f"<td>{_e(c)}</td>" for c in r)
+            + "</tr>"
+            for r in b.rows
+        )
         cap = f"<caption>{_e(b.caption)}</caption>" if b.caption else ""
         return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
     raise TypeError(f"not a report block: {type(b).__name__}")
@@ -147,8 +163,19 @@ def _fig(folder: Path, name: str, caption: str) -> list[Figure]:
 
 
 #: sections of the case shown as inputs (a section only where the case enables it)
-INPUT_SECTIONS = ("flight", "operation", "bulk", "wear", "hardfacing", "failure", "loads", "jam", "life",
-                  "inspection", "plan")
+INPUT_SECTIONS = (
+    "flight",
+    "operation",
+    "bulk",
+    "wear",
+    "hardfacing",
+    "failure",
+    "loads",
+    "jam",
+    "life",
+    "inspection",
+    "plan",
+)
 
 
 def inputs_table(case_dict: dict, overrides: Sequence[str]) -> Table:
@@ -171,38 +198,50 @@ def inputs_table(case_dict: dict, overrides: Sequence[str]) -> Table:
                 continue
             src = "--set" if key in over else ("schema default" if KEYS[key].default == v else "case file")
             rows.append((key, f"{v:.6g}" if isinstance(v, float) else str(v), src))
-    return Table(("key (unit in the name)", "value", "source"), tuple(rows),
-                 "A case value equal to the schema's default is listed as the default; every key's range and "
-                 "source note: cases/input/schema.py and the case file's comments.")
+    return Table(
+        ("key (unit in the name)", "value", "source"),
+        tuple(rows),
+        "A case value equal to the schema's default is listed as the default; every key's range and "
+        "source note: cases/input/schema.py and the case file's comments.",
+    )
 
 
 def criteria_table(summary: dict) -> Table:
     rows = []
     for name, c in summary["criteria"].items():
         rows.append((name, c.get("scene", ""), _h(c["trip_hours"]), f"{c['final_margin']:.3f}", c["limit"]))
-    return Table(("criterion", "scene", "trips at", "final margin", "limit"), tuple(rows),
-                 "Margin = 1 - demand / limit: 1 new, 0 fails. A margin below 0 at the start is a demand already "
-                 "beyond its limit on the new flight.")
+    return Table(
+        ("criterion", "scene", "trips at", "final margin", "limit"),
+        tuple(rows),
+        "Margin = 1 - demand / limit: 1 new, 0 fails. A margin below 0 at the start is a demand already "
+        "beyond its limit on the new flight.",
+    )
 
 
 def plan_blocks(plan: dict | None) -> list:
     if not plan:
         return [Para("No plan: the run has no life to plan on.")]
-    rows = [("replace-by hour (operating hours since new)", _h(plan["replace_by_hours"])),
-            ("replace-by date", plan.get("replace_by_date") or "not given (plan.hours_per_week and a date)"),
-            ("risk: P(failure before the replacement)", f"{100 * plan['risk']:.3g} %"),
-            ("last inspection (hours since new)", f"{plan['last_inspection_hours']:,.1f} h"),
-            ("remaining hours to the replace-by hour", _h(plan.get("remaining_hours"))),
-            ("median life", _h(plan.get("median_life_hours"))),
-            ("next inspection", _h(plan.get("next_inspection_hours"))),
-            ("next inspection date", plan.get("next_inspection_date") or "not given"),
-            ("next inspection rule", plan["next_inspection_rule"]),
-            ("quantile from", plan["basis"])]
+    rows = [
+        ("replace-by hour (operating hours since new)", _h(plan["replace_by_hours"])),
+        ("replace-by date", plan.get("replace_by_date") or "not given (plan.hours_per_week and a date)"),
+        ("risk: P(failure before the replacement)", f"{100 * plan['risk']:.3g} %"),
+        ("last inspection (hours since new)", f"{plan['last_inspection_hours']:,.1f} h"),
+        ("remaining hours to the replace-by hour", _h(plan.get("remaining_hours"))),
+        ("median life", _h(plan.get("median_life_hours"))),
+        ("next inspection", _h(plan.get("next_inspection_hours"))),
+        ("next inspection date", plan.get("next_inspection_date") or "not given"),
+        ("next inspection rule", plan["next_inspection_rule"]),
+        ("quantile from", plan["basis"]),
+    ]
     nw = plan.get("narrowing")
     if nw:
-        rows.append(("expected value of the next inspection",
-                     f"{nw['survey']}: the rate's 90 % interval x/{nw['factor90_now']:.3g} -> x/{nw['factor90_after']:.3g}; "
-                     f"replace-by hour {nw['replace_by_after_hours']:,.1f} h if the rate is as estimated"))
+        rows.append(
+            (
+                "expected value of the next inspection",
+                f"{nw['survey']}: the rate's 90 % interval x/{nw['factor90_now']:.3g} -> x/{nw['factor90_after']:.3g}; "
+                f"replace-by hour {nw['replace_by_after_hours']:,.1f} h if the rate is as estimated",
+            )
+        )
     rows += [("note", n) for n in plan.get("notes", [])]
     return [Table(("", ""), tuple(rows))]
 
@@ -211,15 +250,24 @@ def fit_blocks(fit: dict | None, warnings: Sequence[str] = ()) -> list:
     if not fit:
         return []
     lo, hi = fit["interval90"]
-    rows = [("method", fit["method"] + (f" (prior {fit['prior']})" if fit.get("prior") else "")),
-            ("fitted", f"{fit['key']} = {fit['fitted']:.4g} ({fit['factor']:.3g}x the case's {fit['nominal']:.4g})"),
-            ("90 % interval", f"[{lo:.4g}, {hi:.4g}]" if lo is not None else "none (no wear to learn from)"),
-            ("readings", f"{fit['readings']} in {len(fit['campaigns_hours'])} campaigns at "
-                         + ", ".join(f"{h:,.0f}" for h in fit["campaigns_hours"]) + " h"),
-            ("residual rms", f"{fit['rms_residual_m'] * 1e3:.3f} mm (gauge sigma {fit['gauge_sigma_m'] * 1e3:.3g} mm)"),
-            ("worst reading", f"{fit['worst_residual']['residual_m'] * 1e3:+.3f} mm at radius "
-                              f"{fit['worst_residual']['radius_m'] * 1e3:.1f} mm after "
-                              f"{fit['worst_residual']['operating_hours']:,.0f} h")]
+    rows = [
+        ("method", fit["method"] + (f" (prior {fit['prior']})" if fit.get("prior") else "")),
+        ("fitted", f"{fit['key']} = {fit['fitted']:.4g} ({fit['factor']:.3g}x the case's {fit['nominal']:.4g})"),
+        ("90 % interval", f"[{lo:.4g}, {hi:.4g}]" if lo is not None else "none (no wear to learn from)"),
+        (
+            "readings",
+            f"{fit['readings']} in {len(fit['campaigns_hours'])} campaigns at "
+            + ", ".join(f"{h:,.0f}" for h in fit["campaigns_hours"])
+            + " h",
+        ),
+        ("residual rms", f"{fit['rms_residual_m'] * 1e3:.3f} mm (gauge sigma {fit['gauge_sigma_m'] * 1e3:.3g} mm)"),
+        (
+            "worst reading",
+            f"{fit['worst_residual']['residual_m'] * 1e3:+.3f} mm at radius "
+            f"{fit['worst_residual']['radius_m'] * 1e3:.1f} mm after "
+            f"{fit['worst_residual']['operating_hours']:,.0f} h",
+        ),
+    ]
     rows += [("warning", w) for w in warnings]
     return [Table(("", ""), tuple(rows), "The wear rate that best explains every campaign (docs/uncertainty.md).")]
 
@@ -236,28 +284,51 @@ def life_report(pred, extra: dict, folder: Path, warnings: Sequence[str] = ()) -
     summary = pred.summary()
     plan = extra.get("plan")
     name = Path(str(extra.get("case_file", "case"))).stem
-    head = (f"life {pred.life_hours:,.1f} h, governed by {pred.governing_criterion}" if pred.life_hours is not None
-            else f"no criterion trips within the run ({pred.stop_reason})")
+    head = (
+        f"life {pred.life_hours:,.1f} h, governed by {pred.governing_criterion}"
+        if pred.life_hours is not None
+        else f"no criterion trips within the run ({pred.stop_reason})"
+    )
     if pred.start_hours and pred.remaining_hours is not None:
         head += f" ({pred.remaining_hours:,.1f} h remaining after {pred.start_hours:,.1f} h)"
-    sentence = (plan["sentence"][0].upper() + plan["sentence"][1:] + "." if plan else head + ".")
-    meta = (f"flightlife {extra.get('version') or ''}; case {extra.get('case_file')}; "
-            + (f"inspection {extra['inspection']}; " if extra.get("inspection") else "")
-            + f"model {pred.model}; written {dt.datetime.now().astimezone().isoformat(timespec='seconds')}")
+    sentence = plan["sentence"][0].upper() + plan["sentence"][1:] + "." if plan else head + "."
+    meta = (
+        f"flightlife {extra.get('version') or ''}; case {extra.get('case_file')}; "
+        + (f"inspection {extra['inspection']}; " if extra.get("inspection") else "")
+        + f"model {pred.model}; written {dt.datetime.now().astimezone().isoformat(timespec='seconds')}"
+    )
     sections = [
         Section("The answer", (Para(head + "."), *plan_blocks(plan))),
-        Section("Inputs and their sources", (
-            Para(f"Case file {extra.get('case_file')}; overrides: {', '.join(extra.get('overrides') or []) or 'none'}; "
-                 f"inspection file: {extra.get('inspection') or 'none'}."),
-            inputs_table(extra.get("case", {}), extra.get("overrides") or []))),
-        Section("Governing criterion and margins over time", (
-            criteria_table(summary),
-            *_fig(folder, "margins.png", "The operating scene's stresses, tip deflection and margins over time."),
-            *_fig(folder, "margins_jam.png", "The jam scene: a lump at the drive's torque limit on the worn edge."))),
-        Section("Thickness: the trend, the readings and the limit", (
-            *_fig(folder, "trend.png", "The thinnest radius's thickness over time with its band, the readings at "
-                                      "their radii on the model's curves, the limit and the plan's hours."),
-            *_fig(folder, "thickness.png", "The thickness profile from new to the life."))),
+        Section(
+            "Inputs and their sources",
+            (
+                Para(
+                    f"Case file {extra.get('case_file')}; overrides: {', '.join(extra.get('overrides') or []) or 'none'}; "
+                    f"inspection file: {extra.get('inspection') or 'none'}."
+                ),
+                inputs_table(extra.get("case", {}), extra.get("overrides") or []),
+            ),
+        ),
+        Section(
+            "Governing criterion and margins over time",
+            (
+                criteria_table(summary),
+                *_fig(folder, "margins.png", "The operating scene's stresses, tip deflection and margins over time."),
+                *_fig(folder, "margins_jam.png", "The jam scene: a lump at the drive's torque limit on the worn edge."),
+            ),
+        ),
+        Section(
+            "Thickness: the trend, the readings and the limit",
+            (
+                *_fig(
+                    folder,
+                    "trend.png",
+                    "The thinnest radius's thickness over time with its band, the readings at "
+                    "their radii on the model's curves, the limit and the plan's hours.",
+                ),
+                *_fig(folder, "thickness.png", "The thickness profile from new to the life."),
+            ),
+        ),
     ]
     fb = fit_blocks(extra.get("inspection_fit"), warnings)
     if fb:
@@ -265,8 +336,12 @@ def life_report(pred, extra: dict, folder: Path, warnings: Sequence[str] = ()) -
     db = design_blocks(extra.get("requirements"))
     if db:
         sections.append(Section("Design check", tuple(db)))
-    sections.append(Section("The flight at failure", tuple(_fig(folder, "flight_3d.png", "The worn flight at the "
-                                                                "governing trip (3-D view)."))))
+    sections.append(
+        Section(
+            "The flight at failure",
+            tuple(_fig(folder, "flight_3d.png", "The worn flight at the governing trip (3-D view).")),
+        )
+    )
     return write(Path(folder) / REPORT_NAME, f"flightlife report: {name}", sentence, sections, meta)
 
 
@@ -279,36 +354,73 @@ def samples_report(body: dict, folder: Path) -> Path:
     sections = [Section("The answer", tuple(plan_blocks(plan)))]
     if "posterior" in body:
         q = body["remaining"].get("remaining", {})
-        rows = [(k, f"{v['prior']['P50']:.4g} [{v['prior']['P5']:.4g}, {v['prior']['P95']:.4g}]",
-                 f"{v['posterior']['P50']:.4g} [{v['posterior']['P5']:.4g}, {v['posterior']['P95']:.4g}]")
-                for k, v in body["posterior"].items()]
-        sections.append(Section("Inspections and the updated inputs", (
-            Para(f"{len(body['inspections_hours'])} inspection(s) at "
-                 + ", ".join(f"{h:,.0f}" for h in body["inspections_hours"])
-                 + f" h; remaining life after the last: P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, "
-                   f"P95 {_h(q.get('P95'))}."),
-            Table(("key", "prior P50 [P5, P95]", "posterior P50 [P5, P95]"), tuple(rows)),
-            *_fig(folder, "trend.png", "Thickness trend: the readings on the model at the rate fitted to every "
-                                       "campaign, its 90 % band, up to the limit, with the plan's hours."),
-            *_fig(folder, "remaining_cdf.png", "The remaining-life distribution after the latest inspection."))))
+        rows = [
+            (
+                k,
+                f"{v['prior']['P50']:.4g} [{v['prior']['P5']:.4g}, {v['prior']['P95']:.4g}]",
+                f"{v['posterior']['P50']:.4g} [{v['posterior']['P5']:.4g}, {v['posterior']['P95']:.4g}]",
+            )
+            for k, v in body["posterior"].items()
+        ]
+        sections.append(
+            Section(
+                "Inspections and the updated inputs",
+                (
+                    Para(
+                        f"{len(body['inspections_hours'])} inspection(s) at "
+                        + ", ".join(f"{h:,.0f}" for h in body["inspections_hours"])
+                        + f" h; remaining life after the last: P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, "
+                        f"P95 {_h(q.get('P95'))}."
+                    ),
+                    Table(("key", "prior P50 [P5, P95]", "posterior P50 [P5, P95]"), tuple(rows)),
+                    *_fig(
+                        folder,
+                        "trend.png",
+                        "Thickness trend: the readings on the model at the rate fitted to every "
+                        "campaign, its 90 % band, up to the limit, with the plan's hours.",
+                    ),
+                    *_fig(folder, "remaining_cdf.png", "The remaining-life distribution after the latest inspection."),
+                ),
+            )
+        )
     else:
         st = body.get("statistics", {})
-        rows = tuple((k, _h(v["hours"]), f"[{_h(v['ci95'][0])}, {_h(v['ci95'][1])}]")
-                     for k, v in st.get("quantiles", {}).items())
-        sections.append(Section("The life distribution", (
-            Table(("quantile", "life", "95 % interval"), rows),
-            *_fig(folder, "life_cdf.png", "The life's distribution over the case's [uncertainty]."))))
+        rows = tuple(
+            (k, _h(v["hours"]), f"[{_h(v['ci95'][0])}, {_h(v['ci95'][1])}]") for k, v in st.get("quantiles", {}).items()
+        )
+        sections.append(
+            Section(
+                "The life distribution",
+                (
+                    Table(("quantile", "life", "95 % interval"), rows),
+                    *_fig(folder, "life_cdf.png", "The life's distribution over the case's [uncertainty]."),
+                ),
+            )
+        )
         sens = _fig(folder, "sensitivity.png", "First-order and total Sobol' indices of the life.")
         skipped = body.get("sensitivity_skipped")
-        sections.append(Section("What the life depends on", tuple(sens) or (Para(f"Sobol' indices not computed"
-                                                                                   f"{': ' + skipped if skipped else ''}."),)))
-    sections.append(Section("Inputs", (Para(f"Case file {body.get('case_file')}; overrides: "
-                                            f"{', '.join(body.get('overrides') or []) or 'none'}."),)))
+        sections.append(
+            Section(
+                "What the life depends on",
+                tuple(sens) or (Para(f"Sobol' indices not computed{': ' + skipped if skipped else ''}."),),
+            )
+        )
+    sections.append(
+        Section(
+            "Inputs",
+            (
+                Para(
+                    f"Case file {body.get('case_file')}; overrides: {', '.join(body.get('overrides') or []) or 'none'}."
+                ),
+            ),
+        )
+    )
     return write(Path(folder) / REPORT_NAME, f"flightlife report: {name} (distribution)", sentence, sections)
 
 
-def sweep_report(folder: Path, sweep, df, pngs: Sequence[Path], check_lines: Sequence[str] | None,
-                 shown: int = 20) -> Path:
+def sweep_report(
+    folder: Path, sweep, df, pngs: Sequence[Path], check_lines: Sequence[str] | None, shown: int = 20
+) -> Path:
     """``report.html`` of a ``flightlife sweep`` run (``df``: the results store's rows): the counts
     (or the design check's answer) first, the ``shown`` longest-lived designs, the design check's
     lines, the figures written (``pngs``)."""
@@ -317,23 +429,40 @@ def sweep_report(folder: Path, sweep, df, pngs: Sequence[Path], check_lines: Seq
     ok = df[df["status"] == "ok"] if "status" in df else df
     n_err = int((df["status"] == "error").sum()) if "status" in df else 0
     counts = f"{len(df)} designs in the store: {len(ok)} ok, {n_err} errors"
-    sentence = (check_lines[0] if check_lines else counts)
+    sentence = check_lines[0] if check_lines else counts
     best = None
     if "life_hours" in ok and len(ok) and ok["life_hours"].notna().any():
         b = ok.loc[ok["life_hours"].idxmax()]
-        best = (f"longest life {b['life_hours']:,.1f} h (" + ", ".join(f"{k} = {b[k]:g}" for k in keys if k in b)
-                + f"; {b.get('governing_criterion')})")
+        best = (
+            f"longest life {b['life_hours']:,.1f} h ("
+            + ", ".join(f"{k} = {b[k]:g}" for k in keys if k in b)
+            + f"; {b.get('governing_criterion')})"
+        )
     if best and not check_lines:
         sentence = f"{counts}; {best}"
     cols = [c for c in ("design_id", *keys, "life_hours", "governing_criterion", "status") if c in df]
     top = (ok.sort_values("life_hours", ascending=False, na_position="last") if "life_hours" in ok else ok).head(shown)
-    rows = tuple(tuple(("not reached" if (c == "life_hours" and v != v) else
-                        (f"{v:,.1f} h" if c == "life_hours" else (f"{v:g}" if isinstance(v, float) else str(v))))
-                       for c, v in zip(cols, r)) for r in top[cols].itertuples(index=False))
-    sections = [Section("The sweep", (Para(f"{counts}; swept: {', '.join(keys) or '-'}; base case "
-                                           f"{getattr(sweep, 'base_path', '')}."),
-                                      *(Table((ln,), ()) for ln in ([] if not check_lines else check_lines[:1])))),
-                Section(f"The {len(top)} longest-lived designs that ran", (Table(tuple(cols), rows),))]
+    rows = tuple(
+        tuple(
+            (
+                "not reached"
+                if (c == "life_hours" and v != v)
+                else (f"{v:,.1f} h" if c == "life_hours" else (f"{v:g}" if isinstance(v, float) else str(v)))
+            )
+            for c, v in zip(cols, r)
+        )
+        for r in top[cols].itertuples(index=False)
+    )
+    sections = [
+        Section(
+            "The sweep",
+            (
+                Para(f"{counts}; swept: {', '.join(keys) or '-'}; base case {getattr(sweep, 'base_path', '')}."),
+                *(Table((ln,), ()) for ln in ([] if not check_lines else check_lines[:1])),
+            ),
+        ),
+        Section(f"The {len(top)} longest-lived designs that ran", (Table(tuple(cols), rows),)),
+    ]
     if check_lines:
         sections.append(Section("Design check", (Table(("design check",), tuple((ln,) for ln in check_lines)),)))
     figs = tuple(Figure(Path(p).read_bytes(), Path(p).stem.replace("_", " ")) for p in pngs if Path(p).is_file())

@@ -21,12 +21,19 @@ from .plotting import pyplot
 if TYPE_CHECKING:  # pragma: no cover
     from ..life import LifePrediction
 
-HISTORY_COLUMNS = ("hours", "min_thickness_m", "effective_outer_radius_m", "tip_deflection_m",
-                   "weld_stress_pa", "max_von_mises_pa")
+HISTORY_COLUMNS = (
+    "hours",
+    "min_thickness_m",
+    "effective_outer_radius_m",
+    "tip_deflection_m",
+    "weld_stress_pa",
+    "max_von_mises_pa",
+)
 
 
-def write_outputs(pred: LifePrediction, out_dir: Path, extra: dict, *, run_case=None, inspections=(),
-                  warnings=()) -> float:
+def write_outputs(
+    pred: LifePrediction, out_dir: Path, extra: dict, *, run_case=None, inspections=(), warnings=()
+) -> float:
     """Every output of ``flightlife life`` into ``out_dir``, complete or not at all; returns the seconds.
 
     ``run_case``: the case the run used (the fitted rate after inspections): with it the thickness
@@ -50,8 +57,13 @@ def write_outputs(pred: LifePrediction, out_dir: Path, extra: dict, *, run_case=
             gov = pred.governing_criterion or "none"
             # issue 23: coloured by the failed quantity: the sheet thickness where a geometric criterion governs
             by = "thickness" if gov in ("thickness", "edge_recession") else "von_mises"
-            render_flight(vtus[i], d / "flight_3d.png", f"worn flight at failure, {s.hours:,.0f} h ({gov})",
-                          shaft_radius_m=float(pred.radius_m[0]), scalars=by)
+            render_flight(
+                vtus[i],
+                d / "flight_3d.png",
+                f"worn flight at failure, {s.hours:,.0f} h ({gov})",
+                shaft_radius_m=float(pred.radius_m[0]),
+                scalars=by,
+            )
         if run_case is not None:  # issue 23: the trend with the readings, the band and the plan's hours
             from .trend_plot import plot_trend
 
@@ -75,12 +87,17 @@ def write_history(pred: LifePrediction, path: Path) -> None:
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         own = [scenes.get(sc) for sc in pred.scene_solves]  # each scene's own demand columns
-        w.writerow(history_header(pred.thickness_basis) + [c for sc in own for c in sc.history_columns]
-                   + [f"margin_{n}" for n in names])
+        w.writerow(
+            history_header(pred.thickness_basis)
+            + [c for sc in own for c in sc.history_columns]
+            + [f"margin_{n}" for n in names]
+        )
         for s in pred.history:
-            w.writerow([repr(float(getattr(s, c))) for c in HISTORY_COLUMNS]
-                       + [repr(v) for sc in own for v in sc.history_values(s.result(sc.name))]
-                       + [repr(float(s.margins[n])) for n in names])
+            w.writerow(
+                [repr(float(getattr(s, c))) for c in HISTORY_COLUMNS]
+                + [repr(v) for sc in own for v in sc.history_values(s.result(sc.name))]
+                + [repr(float(s.margins[n])) for n in names]
+            )
 
 
 def write_summary(pred: LifePrediction, path: Path, extra: dict | None = None) -> None:
@@ -96,24 +113,39 @@ def plot_thickness(pred: LifePrediction, path: Path) -> None:
     plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
-    hist = pred.history[:pred.failure_index() + 1]
+    hist = pred.history[: pred.failure_index() + 1]
     picks = np.unique(np.linspace(0, len(hist) - 1, min(12, len(hist))).round().astype(int))
     cmap = plt.get_cmap("viridis")
     for n, i in enumerate(picks):
         s = hist[i]
         at_life = i == len(hist) - 1 and pred.life_hours is not None
-        ax.plot(pred.radius_m * 1e3, s.thickness_m * 1e3, color=cmap(n / max(1, len(picks) - 1)),
-                lw=2.2 if at_life else 1.2, label=f"{s.hours:,.0f} h" + (" (the life)" if at_life else ""))
+        ax.plot(
+            pred.radius_m * 1e3,
+            s.thickness_m * 1e3,
+            color=cmap(n / max(1, len(picks) - 1)),
+            lw=2.2 if at_life else 1.2,
+            label=f"{s.hours:,.0f} h" + (" (the life)" if at_life else ""),
+        )
     t0 = pred.nominal_thickness_m if pred.nominal_profile_m is None else pred.nominal_profile_m
     frac = pred.limits.get("min_thickness_fraction")
     if frac:
-        ax.plot(pred.radius_m * 1e3, np.broadcast_to(frac * t0 * 1e3, pred.radius_m.shape), color="k", ls="--",
-                lw=0.8, label="thickness limit")
+        ax.plot(
+            pred.radius_m * 1e3,
+            np.broadcast_to(frac * t0 * 1e3, pred.radius_m.shape),
+            color="k",
+            ls="--",
+            lw=0.8,
+            label="thickness limit",
+        )
     ax.set_xlabel("radius r (mm)")
-    ax.set_ylabel("sheet thickness normal to the face t (mm)" if pred.thickness_basis == "normal"
-                  else "axial thickness t (mm)")
-    ax.set_title(f"Flight thickness over time (life {pred.life_hours:,.0f} h, {pred.governing_criterion})"
-                 if pred.life_hours is not None else "Flight thickness over time")
+    ax.set_ylabel(
+        "sheet thickness normal to the face t (mm)" if pred.thickness_basis == "normal" else "axial thickness t (mm)"
+    )
+    ax.set_title(
+        f"Flight thickness over time (life {pred.life_hours:,.0f} h, {pred.governing_criterion})"
+        if pred.life_hours is not None
+        else "Flight thickness over time"
+    )
     ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
     fig.savefig(path, dpi=120)
@@ -154,8 +186,14 @@ def _demands_panel(ax1, pred: LifePrediction, h, scene: str, yield_pa: float | N
         ax1.plot([], [], " ", label=f"allowable {allowable:.4g} MPa (far above)")
     if yield_pa is not None and top > yield_pa / 1e6:  # linear elasticity past yield: an upper estimate
         fy = yield_pa / 1e6
-        ax1.axhspan(fy, top * 1.05, color="C3", alpha=0.08, lw=0,
-                    label=f"above yield {fy:.4g} MPa: linear-elastic, overstates a plastic state")
+        ax1.axhspan(
+            fy,
+            top * 1.05,
+            color="C3",
+            alpha=0.08,
+            lw=0,
+            label=f"above yield {fy:.4g} MPa: linear-elastic, overstates a plastic state",
+        )
         ax1.axhline(fy, color="C3", ls="-.", lw=0.8)
     ax1b = ax1.twinx()
     ax1b.plot(h, tip, color="C3", label="tip deflection (um)")
@@ -178,8 +216,10 @@ def _margins_panel(ax2, pred: LifePrediction, h, scene: str) -> None:
         lo = min(lo, float(np.nanmin(m)))
         label = name
         if m[0] < 0.995:  # below 1 at the start: the scene's load on the new flight (not wear) uses it
-            label += (f" (starts at {m[0]:.2f}: the {scene} load on the "
-                      f"{'new' if not pred.start_hours else 'inspected'} flight)")
+            label += (
+                f" (starts at {m[0]:.2f}: the {scene} load on the "
+                f"{'new' if not pred.start_hours else 'inspected'} flight)"
+            )
         # distinct colour and dash: curves that lie on each other (margins near 1) stay visible
         ax2.plot(h, m, label=label, color=f"C{n}", ls=styles[n % len(styles)], lw=1.6 - 0.2 * (n % 3))
         trip = pred.criteria[name].trip_hours
@@ -188,9 +228,18 @@ def _margins_panel(ax2, pred: LifePrediction, h, scene: str) -> None:
             # x in data, y in axes fraction: the rotated label stays inside the frame at any margin range;
             # on the right of its line near the left edge, else on its left
             left = trip < h[0] + 0.08 * max(h[-1] - h[0], 1e-9)
-            ax2.annotate(f"{name} trips, {trip:,.0f} h", (trip, 0.97), xycoords=ax2.get_xaxis_transform(),
-                         rotation=90, fontsize=7, color=f"C{n}", ha="left" if left else "right", va="top",
-                         xytext=(2 if left else -2, 0), textcoords="offset points")
+            ax2.annotate(
+                f"{name} trips, {trip:,.0f} h",
+                (trip, 0.97),
+                xycoords=ax2.get_xaxis_transform(),
+                rotation=90,
+                fontsize=7,
+                color=f"C{n}",
+                ha="left" if left else "right",
+                va="top",
+                xytext=(2 if left else -2, 0),
+                textcoords="offset points",
+            )
     ax2.axhline(0.0, color="k", lw=0.8)
     ax2.set_ylim(min(-0.05, lo - 0.05), 1.05)  # every margin's whole range
     ax2.set_xlabel("operating hours")
@@ -218,8 +267,12 @@ def _view_mesh(fm, res, profile_t0_m, radius_m=None, hardfacing_left_m=None):
     t = fm.profile(r)
     t0 = profile_t0_m if np.ndim(profile_t0_m) == 0 else np.interp(r, radius_m, profile_t0_m)
     b = fm.geometry.thickness_basis
-    data = {f"thickness_{b}_m": t, f"wear_depth_{b}_m": t0 - t, "displacement_m": res.displacement_m,
-            "von_mises_pa": res.nodal_von_mises_pa}
+    data = {
+        f"thickness_{b}_m": t,
+        f"wear_depth_{b}_m": t0 - t,
+        "displacement_m": res.displacement_m,
+        "von_mises_pa": res.nodal_von_mises_pa,
+    }
     if hardfacing_left_m is not None:
         data[f"hardfacing_left_{b}_m"] = np.interp(r, radius_m, hardfacing_left_m)
     base = meshpkg.to_meshio(fm, data)
@@ -243,19 +296,25 @@ def _view_mesh(fm, res, profile_t0_m, radius_m=None, hardfacing_left_m=None):
         for name, arr in base.point_data.items():
             pdata[name].append(arr @ rot.T if arr.ndim == 2 and arr.shape[1] == 3 else arr)
     cdata = {name: [np.concatenate([arrs[0]] * copies)] for name, arrs in base.cell_data.items()}
-    return meshio.Mesh(points=np.concatenate(pts), cells=[(block.type, np.concatenate(cells))],
-                       point_data={k: np.concatenate(v) for k, v in pdata.items()}, cell_data=cdata)
+    return meshio.Mesh(
+        points=np.concatenate(pts),
+        cells=[(block.type, np.concatenate(cells))],
+        point_data={k: np.concatenate(v) for k, v in pdata.items()},
+        cell_data=cdata,
+    )
 
 
 #: How the .vtu fields differ from history.csv, written into every .pvd (ParaView shows the file's
 #: comment in its information panel; docs/life.md says the same).
-PVD_NOTE = ("<!-- timestep: operating hours, one per row of history.csv (steps/step_NNNN.vtu is row NNNN).\n"
-            "     von_mises_pa: the nodal average of the element values; its maximum is below history.csv's\n"
-            "     max_von_mises_pa, the maximum over quadrature points and element vertices (the weld corner\n"
-            "     peak included).\n"
-            "     The mesh ends where the sheet is thinner than 5 % of new (the meshed edge); history.csv's\n"
-            "     effective_outer_radius_m is the wear model's edge (where the plate is worn through), so the\n"
-            "     largest radius of a .vtu can be below it. -->")
+PVD_NOTE = (
+    "<!-- timestep: operating hours, one per row of history.csv (steps/step_NNNN.vtu is row NNNN).\n"
+    "     von_mises_pa: the nodal average of the element values; its maximum is below history.csv's\n"
+    "     max_von_mises_pa, the maximum over quadrature points and element vertices (the weld corner\n"
+    "     peak included).\n"
+    "     The mesh ends where the sheet is thinner than 5 % of new (the meshed edge); history.csv's\n"
+    "     effective_outer_radius_m is the wear model's edge (where the plate is worn through), so the\n"
+    "     largest radius of a .vtu can be below it. -->"
+)
 
 
 def write_pvd(pred: LifePrediction, folder: Path, scene: str | None = None) -> list[Path]:
@@ -284,7 +343,8 @@ def write_pvd(pred: LifePrediction, folder: Path, scene: str | None = None) -> l
         entries.append(f'    <DataSet timestep="{s.hours!r}" group="" part="0" file="steps/{name}"/>')
     (folder / ("flight.pvd" if primary else f"{scene}.pvd")).write_text(
         '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
-        f"{PVD_NOTE}\n  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+        f"{PVD_NOTE}\n  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n"
+    )
     return written
 
 
@@ -309,8 +369,9 @@ def _round_range(lo: float, hi: float) -> tuple[float, float, int]:
     return float(lo_r), float(hi_r), int(round((hi_r - lo_r) / step)) + 1
 
 
-def render_flight(vtu: Path, path: Path, title: str, shaft_radius_m: float | None = None,
-                  scalars: str = "von_mises") -> None:
+def render_flight(
+    vtu: Path, path: Path, title: str, shaft_radius_m: float | None = None, scalars: str = "von_mises"
+) -> None:
     """A 3D view of the worn flight coloured by von Mises, or by the sheet thickness
     (``scalars = "thickness"``, the failed quantity of the geometric criteria; issue 23), with its
     scale (pyvista, off-screen): the flight fills the frame, the shaft is drawn (grey, when
@@ -331,14 +392,36 @@ def render_flight(vtu: Path, path: Path, title: str, shaft_radius_m: float | Non
         grid[field] = grid["von_mises_pa"] / 1e6
     lo, hi, n_labels = _round_range(float(grid[field].min()), float(grid[field].max()))
     p = pv.Plotter(off_screen=True, window_size=(1000, 750))
-    p.add_mesh(grid, scalars=field, cmap=cmap, show_edges=False, clim=(lo, hi),
-               scalar_bar_args={"title": bar, "n_labels": n_labels, "fmt": "%.3g",
-                                "title_font_size": 16, "label_font_size": 14, "vertical": True,
-                                "position_x": 0.86, "position_y": 0.15, "height": 0.7, "width": 0.06})
+    p.add_mesh(
+        grid,
+        scalars=field,
+        cmap=cmap,
+        show_edges=False,
+        clim=(lo, hi),
+        scalar_bar_args={
+            "title": bar,
+            "n_labels": n_labels,
+            "fmt": "%.3g",
+            "title_font_size": 16,
+            "label_font_size": 14,
+            "vertical": True,
+            "position_x": 0.86,
+            "position_y": 0.15,
+            "height": 0.7,
+            "width": 0.06,
+        },
+    )
     x0, x1, y0, y1, z0, z1 = grid.bounds
     if shaft_radius_m:
-        p.add_mesh(pv.Cylinder(center=(0.0, 0.0, 0.5 * (z0 + z1)), direction=(0.0, 0.0, 1.0),
-                               radius=shaft_radius_m, height=1.15 * (z1 - z0)), color="lightgrey")
+        p.add_mesh(
+            pv.Cylinder(
+                center=(0.0, 0.0, 0.5 * (z0 + z1)),
+                direction=(0.0, 0.0, 1.0),
+                radius=shaft_radius_m,
+                height=1.15 * (z1 - z0),
+            ),
+            color="lightgrey",
+        )
     p.add_text(title, font_size=12 if len(title) <= 48 else 10, position="upper_edge")  # inside the frame
     # from the side and a little above: the helix's rise over the turn reads clearly
     p.view_vector((1.0, -1.0, 0.55), viewup=(0.0, 0.0, 1.0))

@@ -60,8 +60,7 @@ def remove_stale_staging(target: Path) -> list[Path]:
         pid = d.name.rpartition("-")[2]
         if d.is_dir() and pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
             shutil.rmtree(d, ignore_errors=True)
-            print(f"flightlife: removed {d} (left by process {pid}, which is no longer running)",
-                  file=sys.stderr)
+            print(f"flightlife: removed {d} (left by process {pid}, which is no longer running)", file=sys.stderr)
             removed.append(d)
     return removed
 

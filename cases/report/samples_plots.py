@@ -18,16 +18,28 @@ import numpy as np
 from .plotting import pyplot
 
 
-def life_cdf(lives_h: np.ndarray, path: Path, *, nominal_h: float | None, quantiles: Mapping[str, Any],
-             title: str, xlabel: str = "life (operating hours)") -> Path:
+def life_cdf(
+    lives_h: np.ndarray,
+    path: Path,
+    *,
+    nominal_h: float | None,
+    quantiles: Mapping[str, Any],
+    title: str,
+    xlabel: str = "life (operating hours)",
+) -> Path:
     plt = pyplot()
     x = np.sort(np.asarray(lives_h, dtype=float))
     n = x.size
     fin = x[np.isfinite(x)]
     fig, ax = plt.subplots(figsize=(7, 4.2), dpi=110)
     if fin.size:
-        ax.step(np.concatenate([[fin[0]], fin]), np.concatenate([[0.0], np.arange(1, fin.size + 1) / n]),
-                where="post", color="C0", label=f"sampled ({n} samples)")
+        ax.step(
+            np.concatenate([[fin[0]], fin]),
+            np.concatenate([[0.0], np.arange(1, fin.size + 1) / n]),
+            where="post",
+            color="C0",
+            label=f"sampled ({n} samples)",
+        )
     for name, q in quantiles.items():
         h = q.get("hours") if isinstance(q, Mapping) else q
         if h is not None:
@@ -57,8 +69,15 @@ def sensitivity(sens: Mapping[str, Any], path: Path, title: str) -> Path:
         v = np.array([idx[k][kind] for k in keys])
         ci = np.array([idx[k][f"{kind}_ci"] for k in keys])
         err = np.abs(np.vstack([v - ci[:, 0], ci[:, 1] - v]))
-        ax.barh(y + off, v, height=0.34, color=color, xerr=err, capsize=3,
-                label=f"{kind} order ({round(100 * sens['level'])} % CI)")
+        ax.barh(
+            y + off,
+            v,
+            height=0.34,
+            color=color,
+            xerr=err,
+            capsize=3,
+            label=f"{kind} order ({round(100 * sens['level'])} % CI)",
+        )
     ax.set_yticks(y, keys, fontsize=8)
     ax.invert_yaxis()
     ax.set_xlabel("Sobol' index of the life")

@@ -44,10 +44,31 @@ from ..scenes.selection import ELEMENT_NAMES, LEVELS, Rung, rung_of, select
 from .pareto import pareto_front
 from .plotting import pyplot
 
-COLUMNS = ("model", "element", "mesh", "radial_elements", "thickness_layers", "turns", "dofs", "wall_s",
-           "wall_cold_s", "weld_stress_pa", "tip_deflection_m", "weld_error", "tip_error", "error",
-           "life_h", "life_error", "life_tip_h", "life_tip_error", "life_wall_s", "on_front", "chosen",
-           "case_default", "note")
+COLUMNS = (
+    "model",
+    "element",
+    "mesh",
+    "radial_elements",
+    "thickness_layers",
+    "turns",
+    "dofs",
+    "wall_s",
+    "wall_cold_s",
+    "weld_stress_pa",
+    "tip_deflection_m",
+    "weld_error",
+    "tip_error",
+    "error",
+    "life_h",
+    "life_error",
+    "life_tip_h",
+    "life_tip_error",
+    "life_wall_s",
+    "on_front",
+    "chosen",
+    "case_default",
+    "note",
+)
 
 
 @dataclass(frozen=True)
@@ -56,8 +77,8 @@ class Point:
 
     rung: Rung
     dofs: int
-    wall_s: float          # median wall time of one evaluation (all load cases), topology cached
-    wall_cold_s: float     # the first evaluation (mesh build and topology included)
+    wall_s: float  # median wall time of one evaluation (all load cases), topology cached
+    wall_cold_s: float  # the first evaluation (mesh build and topology included)
     weld_stress_pa: float
     tip_deflection_m: float
     life_h: float = math.nan
@@ -74,7 +95,7 @@ class Reference:
     order_tip: float
     extrapolated: dict
     family: str
-    spread: dict            # other families' extrapolations, relative to the reference
+    spread: dict  # other families' extrapolations, relative to the reference
     life_h: float
     life_tip_h: float
     tip_limit_m: float
@@ -88,7 +109,7 @@ class StudyResult:
     chosen: Rung
     case_default: Rung
     target: float
-    front: tuple           # indices of points on the Pareto front
+    front: tuple  # indices of points on the Pareto front
     seconds: float
     quick: bool
     meta: dict = field(default_factory=dict)
@@ -105,15 +126,26 @@ class StudyResult:
         out = []
         for i, p in enumerate(self.points):
             r = p.rung
-            row = {"model": r.model_label, "element": r.element, "mesh": r.mesh,
-                   "radial_elements": r.radial_elements if r.model != "plate" else "",
-                   "thickness_layers": r.thickness_layers if r.model != "plate" else "",
-                   "turns": r.turns if r.model == "turns" else (1 if r.model == "turn" else ""),
-                   "dofs": p.dofs, "wall_s": p.wall_s, "wall_cold_s": p.wall_cold_s,
-                   "weld_stress_pa": p.weld_stress_pa, "tip_deflection_m": p.tip_deflection_m,
-                   "life_h": p.life_h, "life_tip_h": p.life_tip_h, "life_wall_s": p.life_wall_s,
-                   "on_front": i in self.front, "chosen": r == self.chosen, "case_default": r == self.case_default,
-                   "note": p.note}
+            row = {
+                "model": r.model_label,
+                "element": r.element,
+                "mesh": r.mesh,
+                "radial_elements": r.radial_elements if r.model != "plate" else "",
+                "thickness_layers": r.thickness_layers if r.model != "plate" else "",
+                "turns": r.turns if r.model == "turns" else (1 if r.model == "turn" else ""),
+                "dofs": p.dofs,
+                "wall_s": p.wall_s,
+                "wall_cold_s": p.wall_cold_s,
+                "weld_stress_pa": p.weld_stress_pa,
+                "tip_deflection_m": p.tip_deflection_m,
+                "life_h": p.life_h,
+                "life_tip_h": p.life_tip_h,
+                "life_wall_s": p.life_wall_s,
+                "on_front": i in self.front,
+                "chosen": r == self.chosen,
+                "case_default": r == self.case_default,
+                "note": p.note,
+            }
             row.update(self.errors(p))
             if math.isnan(p.life_tip_h):
                 row["life_tip_error"] = math.nan
@@ -128,9 +160,9 @@ def ladder(quick: bool) -> list[Rung]:
     out = [Rung("plate", "")]
     for el in ELEMENT_NAMES:
         out += [Rung("sector", el, nr, nl) for nr, nl in levels]
-    out.append(Rung("sector", "HexS2", *LEVELS[3 if quick else 4]))   # the reference family's finest
+    out.append(Rung("sector", "HexS2", *LEVELS[3 if quick else 4]))  # the reference family's finest
     if not quick:
-        out.append(Rung("sector", "TetP1", *LEVELS[4]))               # locking persists on the finest mesh
+        out.append(Rung("sector", "TetP1", *LEVELS[4]))  # locking persists on the finest mesh
     out.append(Rung("turn", "HexS2", 5, 1))
     out += [Rung("turns", "HexS2", 5, 1, n) for n in ((1, 2) if quick else (1, 2, 3))]
     if not quick:
@@ -147,7 +179,7 @@ def richardson(values) -> tuple[float, float, bool]:
     p = math.log2(abs(d1) / abs(d2))
     if not 0.5 < p < 6.0:
         return f3, p, False
-    return f3 + d2 / (2.0 ** p - 1.0), p, True
+    return f3 + d2 / (2.0**p - 1.0), p, True
 
 
 def _measure(case: Case, lcs, rung: Rung, radius, thickness, repeats: int) -> Point:
@@ -184,15 +216,21 @@ def check_wears(case: Case) -> None:
         return
     speeds = ", ".join(f"{d.speed_rpm:g}" for d in case.duty)
     if all(d.speed_rpm == 0.0 for d in case.duty):
-        raise CaseError(f"operation.speed_rpm = {speeds}: the screw does not turn, so the flight does not wear and "
-                        "there is no worn state at failure to study; allowed a speed > 0")
+        raise CaseError(
+            f"operation.speed_rpm = {speeds}: the screw does not turn, so the flight does not wear and "
+            "there is no worn state at failure to study; allowed a speed > 0"
+        )
     kin = wc.kinematics
-    crit = (float(wear.ring_critical_rpm(wc.flight, wc.bulk, case["operation.fill"], kin))
-            if kin.bulk_rotation == "ring" else
-            float(wear.critical_speed_rpm(np.array([wc.flight.outer_radius_m]), wc.flight, wc.bulk, kin)[0]))
-    raise CaseError(f"operation.speed_rpm = {speeds}: the flight does not wear there (below the critical speed "
-                    f"{crit:.1f} rpm at r_a, the bulk turns with the flight), so there is no worn state at failure "
-                    f"to study; allowed a speed above {crit:.1f} rpm")
+    crit = (
+        float(wear.ring_critical_rpm(wc.flight, wc.bulk, case["operation.fill"], kin))
+        if kin.bulk_rotation == "ring"
+        else float(wear.critical_speed_rpm(np.array([wc.flight.outer_radius_m]), wc.flight, wc.bulk, kin)[0])
+    )
+    raise CaseError(
+        f"operation.speed_rpm = {speeds}: the flight does not wear there (below the critical speed "
+        f"{crit:.1f} rpm at r_a, the bulk turns with the flight), so there is no worn state at failure "
+        f"to study; allowed a speed above {crit:.1f} rpm"
+    )
 
 
 def _excluded(case: Case, rung: Rung) -> str:
@@ -208,8 +246,9 @@ def _excluded(case: Case, rung: Rung) -> str:
     return ""
 
 
-def run_study(case: Case, quick: bool = False, target: float | None = None, life_budget_s: float | None = None,
-              log=None) -> StudyResult:
+def run_study(
+    case: Case, quick: bool = False, target: float | None = None, life_budget_s: float | None = None, log=None
+) -> StudyResult:
     """Measure the ladder on ``case``'s worn state at failure; see the module docstring."""
     t_all = time.perf_counter()
     say = log or (lambda msg: None)
@@ -220,13 +259,17 @@ def run_study(case: Case, quick: bool = False, target: float | None = None, life
     base = predict_life(case)
     if base.life_hours is None or base.life_hours <= 0.0:
         why = "fails when new" if base.life_hours is not None else f"no criterion trips ({base.stop_reason})"
-        raise CaseError(f"study of {case.source or 'the case'}: {why}; allowed a case whose flight wears to a "
-                        "failure after a positive time (the study measures that worn state)")
+        raise CaseError(
+            f"study of {case.source or 'the case'}: {why}; allowed a case whose flight wears to a "
+            "failure after a positive time (the study measures that worn state)"
+        )
     i_fail = base.failure_index()
     fail = base.history[i_fail]
     r = base.radius_m
-    say(f"worn state at failure: {fail.hours:,.1f} h ({base.governing_criterion}), t_min "
-        f"{fail.min_thickness_m * 1e3:.2f} mm")
+    say(
+        f"worn state at failure: {fail.hours:,.1f} h ({base.governing_criterion}), t_min "
+        f"{fail.min_thickness_m * 1e3:.2f} mm"
+    )
     lcs = load_cases(case)
     chosen = select(case, target).choice
     chosen_rung = rung_of(chosen)
@@ -238,33 +281,61 @@ def run_study(case: Case, quick: bool = False, target: float | None = None, life
     points = []
     for rung in rungs:
         p = _measure(case, lcs, rung, r, fail.thickness_m, repeats)
-        say(f"{rung.label:28s} {p.dofs:7d} DOFs {p.wall_s * 1e3:9.1f} ms  weld {p.weld_stress_pa / 1e6:.5f} MPa  "
-            f"tip {p.tip_deflection_m * 1e6:.5f} um")
+        say(
+            f"{rung.label:28s} {p.dofs:7d} DOFs {p.wall_s * 1e3:9.1f} ms  weld {p.weld_stress_pa / 1e6:.5f} MPa  "
+            f"tip {p.tip_deflection_m * 1e6:.5f} um"
+        )
         points.append(p)
 
     ref_fam, weld_ref, p_weld, tip_ref, p_tip, spread = _reference(points, say)
     t_half_h, tip_limit, variant = _tip_variant(case, lcs, ref_fam, fail, r)
     out = _lives(points, variant, life_budget_s, (chosen_rung, case_default, ref_fam[-1].rung), say)
-    points = [Point(**{**p.__dict__, "note": "; ".join(x for x in (p.note, _excluded(case, p.rung)) if x)})
-              for p in out]
-    ref = Reference(weld_stress_pa=weld_ref, tip_deflection_m=tip_ref, order_weld=p_weld, order_tip=p_tip,
-                    extrapolated={"weld": weld_ref != ref_fam[-1].weld_stress_pa,
-                                  "tip": tip_ref != ref_fam[-1].tip_deflection_m},
-                    family=f"sector HexS2, levels {[p.rung.mesh for p in ref_fam]}", spread=spread,
-                    life_h=fail.hours, life_tip_h=t_half_h, tip_limit_m=tip_limit, state_hours=fail.hours)
-    res = StudyResult(points=tuple(points), reference=ref, chosen=chosen_rung, case_default=case_default,
-                      target=target, front=(), seconds=0.0, quick=quick)
+    points = [
+        Point(**{**p.__dict__, "note": "; ".join(x for x in (p.note, _excluded(case, p.rung)) if x)}) for p in out
+    ]
+    ref = Reference(
+        weld_stress_pa=weld_ref,
+        tip_deflection_m=tip_ref,
+        order_weld=p_weld,
+        order_tip=p_tip,
+        extrapolated={"weld": weld_ref != ref_fam[-1].weld_stress_pa, "tip": tip_ref != ref_fam[-1].tip_deflection_m},
+        family=f"sector HexS2, levels {[p.rung.mesh for p in ref_fam]}",
+        spread=spread,
+        life_h=fail.hours,
+        life_tip_h=t_half_h,
+        tip_limit_m=tip_limit,
+        state_hours=fail.hours,
+    )
+    res = StudyResult(
+        points=tuple(points),
+        reference=ref,
+        chosen=chosen_rung,
+        case_default=case_default,
+        target=target,
+        front=(),
+        seconds=0.0,
+        quick=quick,
+    )
     # a model the tool refuses, or one outside its validity, is measured and drawn but is no choice
     errs = [math.inf if _excluded(case, p.rung) else res.errors(p)["error"] for p in points]
     front = tuple(pareto_front([p.wall_s for p in points], errs))
-    return StudyResult(points=tuple(points), reference=ref, chosen=chosen_rung, case_default=case_default,
-                       target=target, front=front, seconds=time.perf_counter() - t_all, quick=quick,
-                       meta={"governing_criterion": base.governing_criterion, "failure_hours": fail.hours})
+    return StudyResult(
+        points=tuple(points),
+        reference=ref,
+        chosen=chosen_rung,
+        case_default=case_default,
+        target=target,
+        front=front,
+        seconds=time.perf_counter() - t_all,
+        quick=quick,
+        meta={"governing_criterion": base.governing_criterion, "failure_hours": fail.hours},
+    )
 
 
 def _reference(points, say):
     """Richardson on the reference family (sector HexS2), the other families' extrapolations as the spread:
     (the family, weld reference and order, tip reference and order, spread)."""
+
     def family(el):
         seq = [p for p in points if p.rung.model == "sector" and p.rung.element == el]
         return sorted(seq, key=lambda p: p.rung.radial_elements)
@@ -279,8 +350,10 @@ def _reference(points, say):
         t, pt, _ = richardson([p.tip_deflection_m for p in fam])
         spread[el] = {"weld": w / weld_ref - 1.0, "tip": t / tip_ref - 1.0, "order_weld": pw, "order_tip": pt}
     spread_text = "; ".join(f"{el} weld {v['weld']:+.3%}, tip {v['tip']:+.3%}" for el, v in spread.items())
-    say(f"reference: weld {weld_ref / 1e6:.6f} MPa (order {p_weld:.2f}), tip {tip_ref * 1e6:.6f} um "
-        f"(order {p_tip:.2f}); other families' extrapolations against it: {spread_text}")
+    say(
+        f"reference: weld {weld_ref / 1e6:.6f} MPa (order {p_weld:.2f}), tip {tip_ref * 1e6:.6f} um "
+        f"(order {p_tip:.2f}); other families' extrapolations against it: {spread_text}"
+    )
 
     return ref_fam, weld_ref, p_weld, tip_ref, p_tip, spread
 
@@ -296,8 +369,9 @@ def _tip_variant(case, lcs, ref_fam, fail, r):
         m = make_model(case, lcs, rung.choice(case))
         tips.append(m.evaluate(r, half).tip_deflection_m)
     tip_limit, _, _ = richardson(tips)
-    variant = case.with_overrides({"failure.max_tip_deflection_m": tip_limit,
-                                   "life.horizon_factor": min(1000.0, 1.25 * fail.hours / t_half_h)})
+    variant = case.with_overrides(
+        {"failure.max_tip_deflection_m": tip_limit, "life.horizon_factor": min(1000.0, 1.25 * fail.hours / t_half_h)}
+    )
     return t_half_h, tip_limit, variant
 
 
@@ -308,8 +382,9 @@ def _lives(points, variant, life_budget_s: float, always, say) -> list:
     for p in points:
         est = p.wall_cold_s + 30 * p.wall_s  # about 30 evaluations per life run
         if est > life_budget_s and p.rung not in always:
-            out.append(Point(**{**p.__dict__, "note": f"life not run (about {est:.0f} s > budget "
-                                                     f"{life_budget_s:g} s)"}))
+            out.append(
+                Point(**{**p.__dict__, "note": f"life not run (about {est:.0f} s > budget {life_budget_s:g} s)"})
+            )
             continue
         lh, lt, lw = _life(variant, p.rung)
         out.append(Point(**{**p.__dict__, "life_h": lh, "life_tip_h": lt, "life_wall_s": lw}))
@@ -330,11 +405,19 @@ def summary(res: StudyResult) -> dict:
     ref = res.reference
     rows = res.rows()
     chosen = next(r for r in rows if r["chosen"])
-    return {"reference": ref.__dict__, "target": res.target, "chosen": res.chosen.label,
-            "chosen_error": chosen["error"], "chosen_wall_s": chosen["wall_s"],
-            "chosen_on_front": chosen["on_front"], "case_default": res.case_default.label,
-            "front": [res.points[i].rung.label for i in res.front], "seconds": res.seconds, "quick": res.quick,
-            **res.meta}
+    return {
+        "reference": ref.__dict__,
+        "target": res.target,
+        "chosen": res.chosen.label,
+        "chosen_error": chosen["error"],
+        "chosen_wall_s": chosen["wall_s"],
+        "chosen_on_front": chosen["on_front"],
+        "case_default": res.case_default.label,
+        "front": [res.points[i].rung.label for i in res.front],
+        "seconds": res.seconds,
+        "quick": res.quick,
+        **res.meta,
+    }
 
 
 MARKERS = {"plate": "s", "sector": "o", "turn": "D", "turns": "^"}
@@ -349,17 +432,44 @@ def plot(res: StudyResult, path: Path) -> None:
     ax = axes[0]
     for row, p in zip(rows, res.points):
         out = "not a choice" in p.note
-        ax.loglog(max(p.wall_s, 1e-5), max(row["error"], FLOOR), MARKERS[p.rung.model],
-                  color=COLOURS[p.rung.element], ms=6, alpha=0.85, mfc="none" if out else None)
+        ax.loglog(
+            max(p.wall_s, 1e-5),
+            max(row["error"], FLOOR),
+            MARKERS[p.rung.model],
+            color=COLOURS[p.rung.element],
+            ms=6,
+            alpha=0.85,
+            mfc="none" if out else None,
+        )
     fr = [res.points[i] for i in res.front]
-    ax.loglog([max(p.wall_s, 1e-5) for p in fr], [max(rows[i]["error"], FLOOR) for i in res.front], "k-",
-              lw=1.2, label="Pareto front")
+    ax.loglog(
+        [max(p.wall_s, 1e-5) for p in fr],
+        [max(rows[i]["error"], FLOOR) for i in res.front],
+        "k-",
+        lw=1.2,
+        label="Pareto front",
+    )
     ch = next(i for i, p in enumerate(res.points) if p.rung == res.chosen)
-    ax.loglog(max(res.points[ch].wall_s, 1e-5), max(rows[ch]["error"], FLOOR), "*", ms=20, mfc="none",
-              mec="k", mew=1.5, label=f"automatic choice at target {res.target:g}: {res.chosen.label}")
+    ax.loglog(
+        max(res.points[ch].wall_s, 1e-5),
+        max(rows[ch]["error"], FLOOR),
+        "*",
+        ms=20,
+        mfc="none",
+        mec="k",
+        mew=1.5,
+        label=f"automatic choice at target {res.target:g}: {res.chosen.label}",
+    )
     de = next(i for i, p in enumerate(res.points) if p.rung == res.case_default)
-    ax.loglog(max(res.points[de].wall_s, 1e-5), max(rows[de]["error"], FLOOR), "P", ms=13, mfc="none",
-              mec="0.4", label=f"case's fem.* model: {res.case_default.label}")
+    ax.loglog(
+        max(res.points[de].wall_s, 1e-5),
+        max(rows[de]["error"], FLOOR),
+        "P",
+        ms=13,
+        mfc="none",
+        mec="0.4",
+        label=f"case's fem.* model: {res.case_default.label}",
+    )
     ax.axhline(res.target, color="0.5", ls="--", lw=0.8)
     ax.set_xlabel("wall time per evaluation (s, all load cases, topology cached)")
     ax.set_ylabel("relative error, max(weld stress, tip deflection)")
@@ -380,15 +490,19 @@ def plot(res: StudyResult, path: Path) -> None:
         elif math.isfinite(p.life_wall_s):
             ax.loglog(p.life_wall_s, 1.0, "x", color=COLOURS[p.rung.element], ms=6)
     if math.isfinite(res.points[ch].life_wall_s) and math.isfinite(rows[ch]["life_tip_error"]):
-        ax.loglog(res.points[ch].life_wall_s, max(rows[ch]["life_tip_error"], FLOOR), "*", ms=20, mfc="none",
-                  mec="k", mew=1.5)
+        ax.loglog(
+            res.points[ch].life_wall_s, max(rows[ch]["life_tip_error"], FLOOR), "*", ms=20, mfc="none", mec="k", mew=1.5
+        )
     ax.set_xlabel("wall time of the life run (s)")
     ax.set_ylabel("relative error of the predicted life")
     ax.set_title("life, tip-deflection-governed variant (x at 1: never trips)")
     ax.grid(True, which="both", alpha=0.3)
-    fig.suptitle(f"flightlife model ladder study ({'quick' if res.quick else 'full'}); reference "
-                 f"{res.reference.family}, Richardson order weld {res.reference.order_weld:.2f}, "
-                 f"tip {res.reference.order_tip:.2f}", fontsize=9)
+    fig.suptitle(
+        f"flightlife model ladder study ({'quick' if res.quick else 'full'}); reference "
+        f"{res.reference.family}, Richardson order weld {res.reference.order_weld:.2f}, "
+        f"tip {res.reference.order_tip:.2f}",
+        fontsize=9,
+    )
     fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
     fig.tight_layout(rect=(0.0, 0.1, 1.0, 0.96))
     fig.savefig(path, dpi=110)

@@ -128,10 +128,12 @@ def pareto(df, path: Path, dropped: int = 0) -> Path:
 
 
 #: x axes of the design check's chart: (column, label, larger is better)
-CHECK_AXES = (("mass_flow_t_per_h", "mass flow [t/h]", True, "t/h"),
-              ("power_kw", "drive power at the flight [kW]", False, "kW"),
-              ("power_standard_kw", "DIN 15262 motor power [kW]", False, "kW"),
-              ("flight_mass_kg", "flight mass [kg]", False, "kg"))
+CHECK_AXES = (
+    ("mass_flow_t_per_h", "mass flow [t/h]", True, "t/h"),
+    ("power_kw", "drive power at the flight [kW]", False, "kW"),
+    ("power_standard_kw", "DIN 15262 motor power [kW]", False, "kW"),
+    ("flight_mass_kg", "flight mass [kg]", False, "kg"),
+)
 
 
 def design_check(df, reqs, path: Path) -> Path | None:
@@ -150,8 +152,11 @@ def design_check(df, reqs, path: Path) -> Path | None:
     fig, axs = plt.subplots(1, len(axes), figsize=(6.0 * len(axes), 4.8), dpi=110, squeeze=False)
     y = done[ycol].to_numpy(float)
     ok = (done["verdict"] == "pass").to_numpy()
-    qlabel = (f"life at P{100 * reqs.life_quantile:g} of the prior [h]" if ycol == "design_life_hours"
-              and reqs.life_quantile is not None else "life [h]")
+    qlabel = (
+        f"life at P{100 * reqs.life_quantile:g} of the prior [h]"
+        if ycol == "design_life_hours" and reqs.life_quantile is not None
+        else "life [h]"
+    )
     for ax, (col, label, more, unit) in zip(axs[0], axes):
         x = done[col].to_numpy(float)
         ax.scatter(x[~ok], y[~ok], s=14, color="0.75", label=f"fail ({int((~ok).sum())})")
@@ -164,8 +169,13 @@ def design_check(df, reqs, path: Path) -> Path | None:
         if col in limits:
             ax.axvline(limits[col], color="k", ls="--", lw=0.8, label=f"limit {limits[col]:g} {unit}")
         if "design_life_hours" in limits:
-            ax.axhline(limits["design_life_hours"], color="k", ls=":", lw=0.8,
-                       label=f"life limit {limits['design_life_hours']:g} h")
+            ax.axhline(
+                limits["design_life_hours"],
+                color="k",
+                ls=":",
+                lw=0.8,
+                label=f"life limit {limits['design_life_hours']:g} h",
+            )
         if wide(y):
             ax.set_yscale("log")
         ax.set_xlabel(label)
@@ -187,12 +197,18 @@ def _finish(plt, fig, path: Path, dropped: int) -> Path:
 
 def _note(fig, dropped: int) -> None:
     if dropped:
-        fig.text(0.01, 0.01, f"{dropped} design(s) not drawn: failed, or no failure within the horizon",
-                 fontsize=7, color="0.4")
+        fig.text(
+            0.01,
+            0.01,
+            f"{dropped} design(s) not drawn: failed, or no failure within the horizon",
+            fontsize=7,
+            color="0.4",
+        )
 
 
-def write_plots(df, swept_keys: Sequence[str], out_dir: str | Path,
-                map_keys: tuple[str, str] | None = None) -> list[Path]:
+def write_plots(
+    df, swept_keys: Sequence[str], out_dir: str | Path, map_keys: tuple[str, str] | None = None
+) -> list[Path]:
     """Write every plot the results allow; return their paths."""
     out = Path(out_dir)
     ok = usable(df)

@@ -50,8 +50,9 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
     frac = pred.limits.get("min_thickness_fraction") or 0.5
     i_fail = pred.failure_index()
     s_fail = pred.history[i_fail]
-    t0 = np.broadcast_to(pred.nominal_thickness_m if pred.nominal_profile_m is None else pred.nominal_profile_m,
-                         pred.radius_m.shape)
+    t0 = np.broadcast_to(
+        pred.nominal_thickness_m if pred.nominal_profile_m is None else pred.nominal_profile_m, pred.radius_m.shape
+    )
     ratio = np.asarray(s_fail.thickness_m) / (frac * t0)
     j = int(np.argmin(ratio))
     r_crit = float(pred.radius_m[j])
@@ -71,8 +72,14 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
         hi = _curve(wm, st, h * 3600.0 * math.exp(centre - Z90 * sd))[:, 0] * 1e3
         ha, ta = _until_limit(h, hi, limit_mm)
         hb, tb = _until_limit(h, lo, limit_mm)
-        ax.fill(np.concatenate([ha, hb[::-1]]), np.concatenate([ta, tb[::-1]]), color="0.8", alpha=0.7, lw=0,
-                label="90 % band of the wear rate")
+        ax.fill(
+            np.concatenate([ha, hb[::-1]]),
+            np.concatenate([ta, tb[::-1]]),
+            color="0.8",
+            alpha=0.7,
+            lw=0,
+            label="90 % band of the wear rate",
+        )
     hm, tm = _until_limit(h, t_mid, limit_mm)
     ax.plot(hm, tm, color="k", lw=2.0, label=f"model at r = {r_crit * 1e3:.0f} mm (decides the life)")
 
@@ -83,8 +90,9 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
     ax.set_xlim(0.0, end_h)
     _marks(ax, inspections, plan, end_h, ymin)
     ax.set_xlabel("operating hours since new")
-    ax.set_ylabel("sheet thickness normal to the face (mm)" if pred.thickness_basis == "normal"
-                  else "axial thickness (mm)")
+    ax.set_ylabel(
+        "sheet thickness normal to the face (mm)" if pred.thickness_basis == "normal" else "axial thickness (mm)"
+    )
     ax.set_title("Thickness trend: model, band, readings and limit", fontsize=10)
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
@@ -95,8 +103,9 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
 def _readings(fig, ax, pred, case, inspections: Sequence, h, frac: float, centre: float) -> None:
     """The readings coloured by radius, each radius's model curve to its limit, and the colour bar."""
     plt = pyplot()
-    readings = [(float(r), float(t), float(i.operating_hours)) for i in inspections
-            for r, t in zip(i.radius_m, i.thickness_m)]
+    readings = [
+        (float(r), float(t), float(i.operating_hours)) for i in inspections for r, t in zip(i.radius_m, i.thickness_m)
+    ]
     if not readings:
         return
     radii = np.unique(np.round([r for r, _, _ in readings], 6))
@@ -113,9 +122,19 @@ def _readings(fig, ax, pred, case, inspections: Sequence, h, frac: float, centre
     for k, r in enumerate(shown):
         hk, tk = _until_limit(h, tc[:, k], float(t0_r[k]))
         ax.plot(hk, tk, color=colour(r), lw=0.8, alpha=0.8)
-    sc = ax.scatter([x[2] for x in readings], [x[1] * 1e3 for x in readings],
-                    c=[x[0] * 1e3 for x in readings], cmap=cmap, vmin=rmin * 1e3, vmax=rmax * 1e3,
-                    edgecolors="k", linewidths=0.5, s=28, zorder=5, label="readings (colour: radius)")
+    sc = ax.scatter(
+        [x[2] for x in readings],
+        [x[1] * 1e3 for x in readings],
+        c=[x[0] * 1e3 for x in readings],
+        cmap=cmap,
+        vmin=rmin * 1e3,
+        vmax=rmax * 1e3,
+        edgecolors="k",
+        linewidths=0.5,
+        s=28,
+        zorder=5,
+        label="readings (colour: radius)",
+    )
     cb = fig.colorbar(sc, ax=ax, pad=0.01)
     cb.set_label("reading radius (mm)")
 
@@ -132,5 +151,15 @@ def _marks(ax, inspections: Sequence, plan: dict | None, end_h: float, ymin: flo
     y_text = ymin + 0.04 * (ax.get_ylim()[1] - ymin)
     for x, label, c in marks:
         ax.axvline(x, color=c, ls=":", lw=1.0)
-        ax.annotate(f"{label}, {x:,.0f} h", (x, y_text), rotation=90, fontsize=7, color=c, ha="right",
-                    va="bottom", xytext=(-2, 0), textcoords="offset points", annotation_clip=True)
+        ax.annotate(
+            f"{label}, {x:,.0f} h",
+            (x, y_text),
+            rotation=90,
+            fontsize=7,
+            color=c,
+            ha="right",
+            va="bottom",
+            xytext=(-2, 0),
+            textcoords="offset points",
+            annotation_clip=True,
+        )

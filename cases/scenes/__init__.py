@@ -20,5 +20,19 @@ from .registry import active, choose_scene, criterion, get, names, primary, regi
 register(_operating.SCENE)
 register(_jam.SCENE)
 
-__all__ = ["Criterion", "Scene", "SceneModel", "WearView", "active", "choose_scene", "criterion", "get", "names",
-           "primary", "register", "registered", "scene_of", "unregister"]
+__all__ = [
+    "Criterion",
+    "Scene",
+    "SceneModel",
+    "WearView",
+    "active",
+    "choose_scene",
+    "criterion",
+    "get",
+    "names",
+    "primary",
+    "register",
+    "registered",
+    "scene_of",
+    "unregister",
+]

@@ -56,25 +56,27 @@ _WARNED: set[str] = set()
 class Estimate:
     """One model's size before it is built."""
 
-    what: str                               # "jam scene (open turn)", "operating scene (sector ...)"
-    keys: tuple[tuple[str, object], ...]    # the case keys that set its size, with their values
+    what: str  # "jam scene (open turn)", "operating scene (sector ...)"
+    keys: tuple[tuple[str, object], ...]  # the case keys that set its size, with their values
     dofs: int
-    solver: str = "pardiso"                 # fem.solvers.choose's answer for the case and the DOFs
+    solver: str = "pardiso"  # fem.solvers.choose's answer for the case and the DOFs
 
     @property
     def memory_bytes(self) -> float:
         base, a, p = MEMORY_FIT if self.solver == "pardiso" else SUPERLU_MEMORY_FIT
-        return base + a * self.dofs ** p
+        return base + a * self.dofs**p
 
     @property
     def seconds(self) -> float:
         a, p = SECONDS_FIT
-        return a * self.dofs ** p
+        return a * self.dofs**p
 
     def describe(self) -> str:
         keys = ", ".join(f"{k} = {v!r}" for k, v in self.keys)
-        return (f"{self.what} of {keys}: {self.dofs:,} DOFs, about {self.memory_bytes / 1e6:,.0f} MB and "
-                f"{self.seconds:,.1f} s a solve ({self.solver})")
+        return (
+            f"{self.what} of {keys}: {self.dofs:,} DOFs, about {self.memory_bytes / 1e6:,.0f} MB and "
+            f"{self.seconds:,.1f} s a solve ({self.solver})"
+        )
 
 
 def structured_dofs(radial: int, circumferential: int, layers: int, element: str, ends: str) -> int:
@@ -102,12 +104,16 @@ def check(case, estimate: Estimate | None) -> None:
         return
     budget_mb = case["resources.memory_budget_mb"]
     if estimate.memory_bytes > budget_mb * 1e6:
-        raise CaseError(f"{estimate.describe()}: above resources.memory_budget_mb = {budget_mb:g}; allowed a model "
-                        f"within the budget (coarsen the mesh keys, or raise resources.memory_budget_mb)")
+        raise CaseError(
+            f"{estimate.describe()}: above resources.memory_budget_mb = {budget_mb:g}; allowed a model "
+            f"within the budget (coarsen the mesh keys, or raise resources.memory_budget_mb)"
+        )
     budget_s = case["resources.solve_budget_s"]
     if estimate.seconds > budget_s:
-        warn_once(f"{estimate.describe()}: above resources.solve_budget_s = {budget_s:g} (a life solves each "
-                  "scene 5-20 times); it runs, coarsen the mesh keys to go faster")
+        warn_once(
+            f"{estimate.describe()}: above resources.solve_budget_s = {budget_s:g} (a life solves each "
+            "scene 5-20 times); it runs, coarsen the mesh keys to go faster"
+        )
 
 
 def warn_once(message: str) -> None:

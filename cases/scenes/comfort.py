@@ -43,22 +43,29 @@ def case_warnings(case) -> list[str]:
     out = []
     lo, hi = CHECKED_PITCH_M
     if not lo <= pitch <= hi:
-        out.append(f"flight.pitch_m = {pitch:g}: outside {lo:g}-{hi:g} m, the pitches the wear model was checked "
-                   "on against EDEM (paper Tables 6-7); treat the wear rates as an extrapolation")
+        out.append(
+            f"flight.pitch_m = {pitch:g}: outside {lo:g}-{hi:g} m, the pitches the wear model was checked "
+            "on against EDEM (paper Tables 6-7); treat the wear rates as an extrapolation"
+        )
     angle = shaft_helix_deg(pitch, ri)
     if angle > MAX_CHECKED_SHAFT_HELIX_DEG + 0.05:
-        out.append(f"helix angle at the shaft {angle:.1f} deg (flight.pitch_m = {pitch:g}, flight.inner_radius_m = "
-                   f"{ri:g}): steeper than the {MAX_CHECKED_SHAFT_HELIX_DEG:.1f} deg the wear model was checked "
-                   "on; the fill pressure near the shaft is an extrapolation")
+        out.append(
+            f"helix angle at the shaft {angle:.1f} deg (flight.pitch_m = {pitch:g}, flight.inner_radius_m = "
+            f"{ri:g}): steeper than the {MAX_CHECKED_SHAFT_HELIX_DEG:.1f} deg the wear model was checked "
+            "on; the fill pressure near the shaft is an extrapolation"
+        )
     return out
 
 
 def stress_warnings(case, stresses_pa: dict[str, float | None]) -> list[str]:
     """A stress above yield: ``stresses_pa`` maps a name ('weld stress') to its value."""
     fy = case["material.yield_strength_pa"]
-    return [f"{name} {value / 1e6:.1f} MPa is above the yield strength {fy / 1e6:.1f} MPa "
-            "(material.yield_strength_pa): the linear-elastic result overstates a plastic state"
-            for name, value in stresses_pa.items() if value is not None and math.isfinite(value) and value > fy]
+    return [
+        f"{name} {value / 1e6:.1f} MPa is above the yield strength {fy / 1e6:.1f} MPa "
+        "(material.yield_strength_pa): the linear-elastic result overstates a plastic state"
+        for name, value in stresses_pa.items()
+        if value is not None and math.isfinite(value) and value > fy
+    ]
 
 
 def model_error_warnings(estimate) -> list[str]:
@@ -75,10 +82,15 @@ def model_error_warnings(estimate) -> list[str]:
     else:
         limit = f"{MODEL_ERROR_WARN:.0%}"
     choice = getattr(estimate, "choice", None)
-    fix = ("use --model sector" if getattr(choice, "name", "") == "plate" else
-           "refine with --set mesh.radial_elements=N --set mesh.thickness_layers=N")
-    return [f"estimated model error {err:.1%} is above {limit}: {fix}, or set accuracy.target to let the tool "
-            "choose the model"]
+    fix = (
+        "use --model sector"
+        if getattr(choice, "name", "") == "plate"
+        else "refine with --set mesh.radial_elements=N --set mesh.thickness_layers=N"
+    )
+    return [
+        f"estimated model error {err:.1%} is above {limit}: {fix}, or set accuracy.target to let the tool "
+        "choose the model"
+    ]
 
 
 def warn(lines: Iterable[str]) -> None:
@@ -88,7 +100,10 @@ def warn(lines: Iterable[str]) -> None:
 
 def report(case, estimate=None, stresses_pa: dict[str, float | None] | None = None) -> list[str]:
     """Print (and return) every warning of a command's result."""
-    lines = [*case_warnings(case), *stress_warnings(case, stresses_pa or {}),
-             *(model_error_warnings(estimate) if estimate is not None else [])]
+    lines = [
+        *case_warnings(case),
+        *stress_warnings(case, stresses_pa or {}),
+        *(model_error_warnings(estimate) if estimate is not None else []),
+    ]
     warn(lines)
     return lines

@@ -23,16 +23,20 @@ CRITERIA = (
     Criterion("jam_weld_stress", lambda lim: f"jam: weld stress <= {lim.allowable_stress_pa / 1e6:.4g} MPa"),
 )
 #: Why the jam scene never runs on a sector (or any periodic model).
-JAM_REASON = ("the jam is one lump on one turn, a local load: a helical-periodic sector (or a periodic turn) "
-              "would repeat it on every sector (every turn); one open turn refined near the patch")
+JAM_REASON = (
+    "the jam is one lump on one turn, a local load: a helical-periodic sector (or a periodic turn) "
+    "would repeat it on every sector (every turn); one open turn refined near the patch"
+)
 #: The demands the jam model's error estimate compares.
 JAM_QUANTITIES = ("patch_stress_pa", "weld_stress_pa")
 
 
 def jam_margins(limits, patch_stress_pa: float, weld_stress_pa: float) -> dict:
     """The jam scene's margins, 1 - demand / allowable."""
-    return {"jam_patch_stress": 1.0 - patch_stress_pa / limits.allowable_stress_pa,
-            "jam_weld_stress": 1.0 - weld_stress_pa / limits.allowable_stress_pa}
+    return {
+        "jam_patch_stress": 1.0 - patch_stress_pa / limits.allowable_stress_pa,
+        "jam_weld_stress": 1.0 - weld_stress_pa / limits.allowable_stress_pa,
+    }
 
 
 def jam_ladder():
@@ -67,12 +71,18 @@ def select_jam(case, target: float | None = None, ladder=None) -> tuple[object, 
     for ch in list(ladder or jam_ladder()):
         fine = values(ch.finer())
         coarse = values(ch)
-        errs = {q: float(np.max(np.abs(coarse[q] - fine[q]) / np.maximum(np.abs(fine[q]), 1e-30)))
-                * RICHARDSON_FACTOR for q in JAM_QUANTITIES}
+        errs = {
+            q: float(np.max(np.abs(coarse[q] - fine[q]) / np.maximum(np.abs(fine[q]), 1e-30))) * RICHARDSON_FACTOR
+            for q in JAM_QUANTITIES
+        }
         if max(errs.values()) <= target:
             break
-    return ch, {"errors": errs, "method": f"two-level: {ch.label} against its h/2, x {RICHARDSON_FACTOR:.3f}",
-                "reason": JAM_REASON, "target": target}
+    return ch, {
+        "errors": errs,
+        "method": f"two-level: {ch.label} against its h/2, x {RICHARDSON_FACTOR:.3f}",
+        "reason": JAM_REASON,
+        "target": target,
+    }
 
 
 class JamSceneModel(SceneModel):
@@ -111,12 +121,21 @@ class JamSceneModel(SceneModel):
 
     def bound(self, ref, prepared, thickness_m, radius_m):
         rj = ref.result(SCENE.name)
-        return replace(rj, patch=prepared, **screening.jam_bounds(rj, ref.thickness_m, prepared, thickness_m,
-                                                                  self.model.floor_m, radius_m))
+        return replace(
+            rj,
+            patch=prepared,
+            **screening.jam_bounds(rj, ref.thickness_m, prepared, thickness_m, self.model.floor_m, radius_m),
+        )
 
     def bound_holds(self, ref, solved, radius_m) -> bool:
-        return screening.jam_bound_holds(ref.result(SCENE.name), ref.thickness_m, solved.result(SCENE.name),
-                                         solved.thickness_m, self.model.floor_m, radius_m)
+        return screening.jam_bound_holds(
+            ref.result(SCENE.name),
+            ref.thickness_m,
+            solved.result(SCENE.name),
+            solved.thickness_m,
+            self.model.floor_m,
+            radius_m,
+        )
 
     def summary(self, first_result) -> dict:
         return {"model": self.label, "dofs": first_result.dofs, **self.model.setup.summary(self.outer_radius_m)}
@@ -125,7 +144,9 @@ class JamSceneModel(SceneModel):
 class JamScene(Scene):
     name = "jam"
     criteria = CRITERIA
-    help = "a lump at the drive's torque limit on the outer edge (cases.scenes.jam_model; one open turn, never a sector)"
+    help = (
+        "a lump at the drive's torque limit on the outer edge (cases.scenes.jam_model; one open turn, never a sector)"
+    )
     blas_one_thread = True
 
     def enabled(self, case) -> bool:
@@ -157,8 +178,9 @@ class JamScene(Scene):
         ax.plot(hours, [j.patch_stress_pa / 1e6 for j in results], label="jam: stress under the lump (MPa)")
         ax.plot(hours, [j.weld_stress_pa / 1e6 for j in results], label="jam: weld stress (MPa)")
         setup = pred.scene_setups[self.name]
-        ax.set_title(f"jam scene: lump at the torque limit {setup['torque_limit_nm']:.4g} N m ({setup['model']})",
-                     fontsize=9)
+        ax.set_title(
+            f"jam scene: lump at the torque limit {setup['torque_limit_nm']:.4g} N m ({setup['model']})", fontsize=9
+        )
         return [j.tip_deflection_m * 1e6 for j in results]
 
     def stress(self, case, pinned=None, out=None, inp=None):

@@ -57,7 +57,7 @@ class JamChoice:
 
     radial_elements: int = 8
     thickness_layers: int = 2
-    patch_steps: int = 3          # circumferential elements per patch half-width in the fine zone
+    patch_steps: int = 3  # circumferential elements per patch half-width in the fine zone
     radial_grading: float = 1.0
 
     @staticmethod
@@ -65,12 +65,15 @@ class JamChoice:
         return JamChoice(case["jam.radial_elements"], case["jam.thickness_layers"], case["jam.patch_steps"])
 
     def finer(self) -> JamChoice:
-        return JamChoice(2 * self.radial_elements, 2 * self.thickness_layers, 2 * self.patch_steps,
-                         self.radial_grading ** 0.5)
+        return JamChoice(
+            2 * self.radial_elements, 2 * self.thickness_layers, 2 * self.patch_steps, self.radial_grading**0.5
+        )
 
     @property
     def label(self) -> str:
-        return f"open turn HexS2 {self.radial_elements}x{self.thickness_layers}, {self.patch_steps} per patch half-width"
+        return (
+            f"open turn HexS2 {self.radial_elements}x{self.thickness_layers}, {self.patch_steps} per patch half-width"
+        )
 
 
 @dataclass(frozen=True)
@@ -80,7 +83,7 @@ class JamSetup:
     torque_limit_nm: float
     lump_size_m: float
     clearance_m: float
-    friction: float               # mu_p of the bulk on the flight (Eq. 4)
+    friction: float  # mu_p of the bulk on the flight (Eq. 4)
     inner_radius_m: float
     outer_radius_m: float
 
@@ -88,9 +91,14 @@ class JamSetup:
     def from_case(case: Case) -> JamSetup:
         from .drive import drive
 
-        return JamSetup(torque_limit_nm=drive(case).torque_limit_nm, lump_size_m=case["jam.lump_size_m"],
-                        clearance_m=case["casing.clearance_m"], friction=adapters.bulk(case).flight_friction,
-                        inner_radius_m=case["flight.inner_radius_m"], outer_radius_m=case["flight.outer_radius_m"])
+        return JamSetup(
+            torque_limit_nm=drive(case).torque_limit_nm,
+            lump_size_m=case["jam.lump_size_m"],
+            clearance_m=case["casing.clearance_m"],
+            friction=adapters.bulk(case).flight_friction,
+            inner_radius_m=case["flight.inner_radius_m"],
+            outer_radius_m=case["flight.outer_radius_m"],
+        )
 
     def overhang_m(self, effective_outer_radius_m: float) -> float:
         """w = d - (clearance + recession): how far the lump overhangs the worn flight."""
@@ -102,24 +110,38 @@ class JamSetup:
         if w <= 0.0:
             return None
         r_c = effective_outer_radius_m - 0.5 * w
-        return PatchLoad(centre_angle_rad=centre_rad, half_angle_rad=0.5 * self.lump_size_m / r_c,
-                         inner_radius_m=effective_outer_radius_m - w, outer_radius_m=effective_outer_radius_m,
-                         torque_nm=self.torque_limit_nm, friction=self.friction)
+        return PatchLoad(
+            centre_angle_rad=centre_rad,
+            half_angle_rad=0.5 * self.lump_size_m / r_c,
+            inner_radius_m=effective_outer_radius_m - w,
+            outer_radius_m=effective_outer_radius_m,
+            torque_nm=self.torque_limit_nm,
+            friction=self.friction,
+        )
 
     def summary(self, effective_outer_radius_m: float) -> dict:
         p = self.patch(effective_outer_radius_m)
-        out = {"torque_limit_nm": self.torque_limit_nm, "lump_size_m": self.lump_size_m,
-               "clearance_m": self.clearance_m, "overhang_m": self.overhang_m(effective_outer_radius_m)}
+        out = {
+            "torque_limit_nm": self.torque_limit_nm,
+            "lump_size_m": self.lump_size_m,
+            "clearance_m": self.clearance_m,
+            "overhang_m": self.overhang_m(effective_outer_radius_m),
+        }
         if p is not None:
             r_c = p.centre_radius_m
-            out.update(patch_inner_radius_m=p.inner_radius_m, patch_outer_radius_m=p.outer_radius_m,
-                       patch_half_angle_rad=p.half_angle_rad, contact_radius_m=r_c,
-                       circumferential_force_n=self.torque_limit_nm / r_c)
+            out.update(
+                patch_inner_radius_m=p.inner_radius_m,
+                patch_outer_radius_m=p.outer_radius_m,
+                patch_half_angle_rad=p.half_angle_rad,
+                contact_radius_m=r_c,
+                circumferential_force_n=self.torque_limit_nm / r_c,
+            )
         return out
 
 
-def focus_nodes(half_angle_rad: float, steps: int, centre_rad: float = CENTRE_RAD,
-                extent_rad: float = 2.0 * math.pi) -> np.ndarray:
+def focus_nodes(
+    half_angle_rad: float, steps: int, centre_rad: float = CENTRE_RAD, extent_rad: float = 2.0 * math.pi
+) -> np.ndarray:
     """Node angles as fractions of the extent: uniform steps of half_angle / ``steps`` over
     +-FINE_ZONE half-widths about the centre, then growing by GROWTH up to MAX_STEP_RAD (the
     last step to each end at most 1.3 x that); symmetric about the centre, which is a node."""
@@ -132,7 +154,7 @@ def focus_nodes(half_angle_rad: float, steps: int, centre_rad: float = CENTRE_RA
     while side[-1] < limit:
         step = min(step * GROWTH, MAX_STEP_RAD)
         side.append(side[-1] + step)
-    side[-1] = limit                      # the end node exactly; a sliver last step is merged
+    side[-1] = limit  # the end node exactly; a sliver last step is merged
     if len(side) > 2 and side[-1] - side[-2] < 0.3 * (side[-2] - side[-3]):
         del side[-2]
     side = np.asarray(side)
@@ -151,8 +173,11 @@ def jam_estimate(case: Case, choice: JamChoice | None = None, circumferential: i
         setup = JamSetup.from_case(case)
         patch = setup.patch(setup.outer_radius_m)
         circumferential = focus_nodes(patch.half_angle_rad, choice.patch_steps).size - 1 if patch else 1
-    keys = (("jam.radial_elements", choice.radial_elements), ("jam.thickness_layers", choice.thickness_layers),
-            ("jam.patch_steps", choice.patch_steps))
+    keys = (
+        ("jam.radial_elements", choice.radial_elements),
+        ("jam.thickness_layers", choice.thickness_layers),
+        ("jam.patch_steps", choice.patch_steps),
+    )
     dofs = structured_dofs(choice.radial_elements, circumferential, choice.thickness_layers, "HexS2", "open")
     return Estimate("jam scene (open turn HexS2)", keys, dofs, fem.solvers.choose(case["fem.solver"], dofs))
 
@@ -161,13 +186,13 @@ def jam_estimate(case: Case, choice: JamChoice | None = None, circumferential: i
 class JamStructure:
     """One evaluation of the jam scene (SI); stresses 0 when the lump passes the gap."""
 
-    patch_stress_pa: float        # linearised membrane + bending on the line through the patch centre
-    weld_stress_pa: float         # linearised at the weld (largest station)
+    patch_stress_pa: float  # linearised membrane + bending on the line through the patch centre
+    weld_stress_pa: float  # linearised at the weld (largest station)
     tip_deflection_m: float
     overhang_m: float
     dofs: int
     seconds: dict = field(default_factory=dict)
-    fields: object = None         # (FlightMesh, StressResult) if kept
+    fields: object = None  # (FlightMesh, StressResult) if kept
     patch: PatchLoad | None = None  # the load solved (None: the lump passes)
 
 
@@ -177,8 +202,10 @@ class JamModel:
     def __init__(self, case: Case, setup: JamSetup | None = None, choice: JamChoice | None = None):
         choice = choice or JamChoice.from_case(case)
         if case["flight.pitch_m"] <= 0.0:
-            raise CaseError("flight.pitch_m = 0.0: the jam scene needs a helicoid (the lump pushes on the "
-                            "inclined face), allowed > 0")
+            raise CaseError(
+                "flight.pitch_m = 0.0: the jam scene needs a helicoid (the lump pushes on the "
+                "inclined face), allowed > 0"
+            )
         self.case, self.choice = case, choice
         self.setup = setup or JamSetup.from_case(case)
         self.material = adapters.material(case)
@@ -191,16 +218,25 @@ class JamModel:
         check(case, jam_estimate(case, choice, nodes.size - 1))  # before the mesh is built (issue 26)
         self.floor_m = adapters.thickness_floor_m(case)  # mesh.thickness_floor_m, as cases.scenes.models
         self.flight_mesh = mesh.build_flight(
-            adapters.mesh_geometry(case), new_flight, turns=1, kind="hex",
-            radial_elements=choice.radial_elements, circumferential_elements=nodes.size - 1,
-            circumferential_nodes=nodes, thickness_layers=choice.thickness_layers,
-            radial_grading=choice.radial_grading, engine="numpy", thickness_floor_m=self.floor_m)
+            adapters.mesh_geometry(case),
+            new_flight,
+            turns=1,
+            kind="hex",
+            radial_elements=choice.radial_elements,
+            circumferential_elements=nodes.size - 1,
+            circumferential_nodes=nodes,
+            thickness_layers=choice.thickness_layers,
+            radial_grading=choice.radial_grading,
+            engine="numpy",
+            thickness_floor_m=self.floor_m,
+        )
 
     def prepare(self, radius_m, thickness_m) -> PatchLoad | None:
         """Morph the mesh to the profile (``mesh.morph``) without solving; the lump's patch on it
         (None: the lump passes the gap). ``cases.scenes.screening`` bounds the demands from it."""
-        profile = mesh.ThicknessProfile(radius_m=np.asarray(radius_m, float),
-                                        thickness_m=np.asarray(thickness_m, float))
+        profile = mesh.ThicknessProfile(
+            radius_m=np.asarray(radius_m, float), thickness_m=np.asarray(thickness_m, float)
+        )
         self.flight_mesh = mesh.morph(self.flight_mesh, profile)
         patch = self.setup.patch(float(self.flight_mesh.effective_outer_radius_m))
         if patch is None:
@@ -228,11 +264,24 @@ class JamModel:
         t1 = time.perf_counter()
         if patch is None:
             return self.passing({"mesh": t1 - t0, "fem": 0.0})
-        res = fem.solve(self.flight_mesh, self.material, fem.Loads(patch=patch), ends="open", element="HexS2",
-                        solver=self.solver, recover="all" if keep_fields else "weld")
+        res = fem.solve(
+            self.flight_mesh,
+            self.material,
+            fem.Loads(patch=patch),
+            ends="open",
+            element="HexS2",
+            solver=self.solver,
+            recover="all" if keep_fields else "weld",
+        )
         scl = linearised_at(self.flight_mesh, res, self.material, patch.centre_radius_m, patch.centre_angle_rad)
         t2 = time.perf_counter()
-        return JamStructure(patch_stress_pa=float(scl.stress_pa[0]), weld_stress_pa=float(res.weld_stress_pa),
-                            tip_deflection_m=float(res.tip_deflection_m), overhang_m=self.setup.overhang_m(r_eff),
-                            dofs=res.dofs, seconds={"mesh": t1 - t0, "fem": t2 - t1},
-                            fields=(self.flight_mesh, res) if keep_fields else None, patch=patch)
+        return JamStructure(
+            patch_stress_pa=float(scl.stress_pa[0]),
+            weld_stress_pa=float(res.weld_stress_pa),
+            tip_deflection_m=float(res.tip_deflection_m),
+            overhang_m=self.setup.overhang_m(r_eff),
+            dofs=res.dofs,
+            seconds={"mesh": t1 - t0, "fem": t2 - t1},
+            fields=(self.flight_mesh, res) if keep_fields else None,
+            patch=patch,
+        )

@@ -20,7 +20,7 @@ class Limits:
     """The capacities the margins are measured against (SI)."""
 
     allowable_stress_pa: float
-    nominal_thickness_m: float        # the new flight's thickness (at the root for a helicoid form)
+    nominal_thickness_m: float  # the new flight's thickness (at the root for a helicoid form)
     min_thickness_m: float
     max_edge_recession_m: float
     max_tip_deflection_m: float
@@ -38,8 +38,10 @@ class Limits:
             min_thickness_m=case["failure.min_thickness_fraction"] * t0,
             max_edge_recession_m=rec if rec is not None else case["bulk.particle_diameter_m"],
             max_tip_deflection_m=case["failure.max_tip_deflection_m"],
-            thickness_basis=case["flight.thickness_basis"], edge_thickness_m=case["flight.edge_thickness_m"],
-            min_thickness_fraction=case["failure.min_thickness_fraction"])
+            thickness_basis=case["flight.thickness_basis"],
+            edge_thickness_m=case["flight.edge_thickness_m"],
+            min_thickness_fraction=case["failure.min_thickness_fraction"],
+        )
 
     def thickness_used(self, nominal_m: np.ndarray, thickness_m: np.ndarray) -> float:
         """Share of the thickness allowance used, max over r of (t0 - t) / (t0 - f t0)."""
@@ -67,6 +69,8 @@ def checked(margins: dict, hours: float) -> dict:
     and would read as "not reached" (issue 26)."""
     for name, value in margins.items():
         if not math.isfinite(value):
-            raise MarginError(f"criterion {name} (scene {registry.scene_of(name) or '?'}) at {hours:.6g} h: margin {value} "
-                              f"is not a finite number (the model's demand is {value}); no result is reported")
+            raise MarginError(
+                f"criterion {name} (scene {registry.scene_of(name) or '?'}) at {hours:.6g} h: margin {value} "
+                f"is not a finite number (the model's demand is {value}); no result is reported"
+            )
     return margins

@@ -60,11 +60,10 @@ class Structure:
     seconds: dict = field(default_factory=dict)
     fields: object = None  # (FlightMesh, StressResult) of the governing load case, if kept (FE models)
     away_offset_m: float = math.nan  # FE models: the peak's region is r - r_i >= this (2 t at the root)
-    peak_by_offset: tuple = ()       # FE models: fem.peak_by_offset per load case (cases.scenes.screening)
+    peak_by_offset: tuple = ()  # FE models: fem.peak_by_offset per load case (cases.scenes.screening)
 
 
-def envelope(load_cases: tuple[LoadCase, ...], weld_pa, tip_m, von_mises_pa, peak_pa,
-             **rest) -> tuple[int, Structure]:
+def envelope(load_cases: tuple[LoadCase, ...], weld_pa, tip_m, von_mises_pa, peak_pa, **rest) -> tuple[int, Structure]:
     """(index of the governing load case, the worst over the load cases), the one rule of
     every model.
 
@@ -77,10 +76,14 @@ def envelope(load_cases: tuple[LoadCase, ...], weld_pa, tip_m, von_mises_pa, pea
     """
     i = int(np.argmax(weld_pa))
     peaks = [float(p) for p in peak_pa if math.isfinite(p)]
-    return i, Structure(tip_deflection_m=float(max(tip_m)), weld_stress_pa=float(weld_pa[i]),
-                        max_von_mises_pa=float(max(von_mises_pa)),
-                        peak_away_from_weld_pa=max(peaks) if peaks else math.nan,
-                        governing_load_case=load_cases[i].name, **rest)
+    return i, Structure(
+        tip_deflection_m=float(max(tip_m)),
+        weld_stress_pa=float(weld_pa[i]),
+        max_von_mises_pa=float(max(von_mises_pa)),
+        peak_away_from_weld_pa=max(peaks) if peaks else math.nan,
+        governing_load_case=load_cases[i].name,
+        **rest,
+    )
 
 
 def sector_elements(case: Case) -> int:
@@ -134,11 +137,16 @@ class ModelChoice:
             parsed = ModelChoice.parse(model)
             name, turns = parsed.name, parsed.turns
         circ = case["mesh.circumferential_elements"]
-        return ModelChoice(name=name, element=element or case["fem.element"], turns=turns,
-                           sector_deg=case["fem.sector_deg"], radial_elements=case["mesh.radial_elements"],
-                           thickness_layers=case["mesh.thickness_layers"],
-                           radial_grading=case["mesh.radial_grading"],
-                           circumferential_elements=circ if name != "sector" else (circ or sector_elements(case)))
+        return ModelChoice(
+            name=name,
+            element=element or case["fem.element"],
+            turns=turns,
+            sector_deg=case["fem.sector_deg"],
+            radial_elements=case["mesh.radial_elements"],
+            thickness_layers=case["mesh.thickness_layers"],
+            radial_grading=case["mesh.radial_grading"],
+            circumferential_elements=circ if name != "sector" else (circ or sector_elements(case)),
+        )
 
     @property
     def model_label(self) -> str:
@@ -181,19 +189,27 @@ def load_cases(case: Case) -> tuple[LoadCase, ...]:
     q = case["loads.uniform_pressure_pa"]
     if q is not None:
         omega = adapters.operating_point(case).omega_rad_per_s if case["loads.centrifugal"] else 0.0
-        return (LoadCase("uniform pressure", fem.Loads(uniform_pressure_pa=q, angular_speed_rad_per_s=omega,
-                                                        gravity_m_per_s2=g, load_factor=factor), factor * q),)
+        return (
+            LoadCase(
+                "uniform pressure",
+                fem.Loads(uniform_pressure_pa=q, angular_speed_rad_per_s=omega, gravity_m_per_s2=g, load_factor=factor),
+                factor * q,
+            ),
+        )
     if case["flight.pitch_m"] <= 0.0:
-        raise CaseError(f"flight.pitch_m = {case['flight.pitch_m']!r}: the wear traction needs a helicoid, allowed > 0 "
-                        "(or set loads.uniform_pressure_pa for the flat-annulus verification)")
+        raise CaseError(
+            f"flight.pitch_m = {case['flight.pitch_m']!r}: the wear traction needs a helicoid, allowed > 0 "
+            "(or set loads.uniform_pressure_pa for the flat-annulus verification)"
+        )
     out = []
     for point in dict.fromkeys((d.speed_rpm, d.fill) for d in case.duty):
         op = wear.OperatingPoint(speed_rpm=point[0], fill=point[1])
         trac = adapters.traction_function(case, op)
         f, source = factor, "loads.load_factor"
         if case["loads.drive_torque_nm"] is not None:
-            f = drive_torque_factor(case["loads.drive_torque_nm"], case["flight.length_m"], trac, ri, ra,
-                                    case["flight.pitch_m"])
+            f = drive_torque_factor(
+                case["loads.drive_torque_nm"], case["flight.length_m"], trac, ri, ra, case["flight.pitch_m"]
+            )
             source = "loads.drive_torque_nm"
         omega = op.omega_rad_per_s if case["loads.centrifugal"] else 0.0
         loads = fem.Loads(traction=trac, angular_speed_rad_per_s=omega, gravity_m_per_s2=g, load_factor=f)
@@ -226,8 +242,14 @@ class PlateModel(StructuralModel):
     def evaluate(self, radius_m, thickness_m, keep_fields=False) -> Structure:
         res = self.results(radius_m, thickness_m)
         root = [r.root_stress_pa for r in res]
-        return envelope(self.load_cases, root, [r.tip_deflection_m for r in res], root, [math.nan] * len(res),
-                        effective_outer_radius_m=self.case["flight.outer_radius_m"])[1]
+        return envelope(
+            self.load_cases,
+            root,
+            [r.tip_deflection_m for r in res],
+            root,
+            [math.nan] * len(res),
+            effective_outer_radius_m=self.case["flight.outer_radius_m"],
+        )[1]
 
 
 def model_estimate(case: Case, choice: ModelChoice):
@@ -239,11 +261,17 @@ def model_estimate(case: Case, choice: ModelChoice):
 
     if choice.name == "plate":
         return None
-    extent = (math.radians(choice.sector_deg) if choice.name == "sector"
-              else 2.0 * math.pi * (1 if choice.name == "turn" else choice.turns))
+    extent = (
+        math.radians(choice.sector_deg)
+        if choice.name == "sector"
+        else 2.0 * math.pi * (1 if choice.name == "turn" else choice.turns)
+    )
     nc = resolve_circumferential(extent, choice.circumferential_elements)
-    keys = (("mesh.radial_elements", choice.radial_elements), ("mesh.thickness_layers", choice.thickness_layers),
-            ("mesh.circumferential_elements", nc))
+    keys = (
+        ("mesh.radial_elements", choice.radial_elements),
+        ("mesh.thickness_layers", choice.thickness_layers),
+        ("mesh.circumferential_elements", nc),
+    )
     dofs = structured_dofs(choice.radial_elements, nc, choice.thickness_layers, choice.element, MODEL_ENDS[choice.name])
     return Estimate(f"operating scene ({choice.label})", keys, dofs, fem.solvers.choose(case["fem.solver"], dofs))
 
@@ -262,31 +290,57 @@ class FemModel(StructuralModel):
         new_flight = adapters.new_flight_profile(case)
         self.floor_m = adapters.thickness_floor_m(case)  # mesh.thickness_floor_m, as `flightlife mesh` cuts
         self.ends = MODEL_ENDS[choice.name]
-        extent = (dict(extent_deg=choice.sector_deg) if choice.name == "sector"
-                  else dict(turns=1 if choice.name == "turn" else choice.turns))
+        extent = (
+            dict(extent_deg=choice.sector_deg)
+            if choice.name == "sector"
+            else dict(turns=1 if choice.name == "turn" else choice.turns)
+        )
         self.flight_mesh = mesh.build_flight(
-            self.geometry, new_flight, kind="tet" if choice.element.startswith("Tet") else "hex",
-            radial_elements=choice.radial_elements, circumferential_elements=choice.circumferential_elements,
-            thickness_layers=choice.thickness_layers, radial_grading=choice.radial_grading,
-            thickness_floor_m=self.floor_m, **extent)
+            self.geometry,
+            new_flight,
+            kind="tet" if choice.element.startswith("Tet") else "hex",
+            radial_elements=choice.radial_elements,
+            circumferential_elements=choice.circumferential_elements,
+            thickness_layers=choice.thickness_layers,
+            radial_grading=choice.radial_grading,
+            thickness_floor_m=self.floor_m,
+            **extent,
+        )
 
     def prepare(self, radius_m, thickness_m) -> None:
         """Morph the mesh to the profile (``mesh.morph``; a regeneration when the edge recedes)."""
-        profile = mesh.ThicknessProfile(radius_m=np.asarray(radius_m, float), thickness_m=np.asarray(thickness_m, float))
+        profile = mesh.ThicknessProfile(
+            radius_m=np.asarray(radius_m, float), thickness_m=np.asarray(thickness_m, float)
+        )
         self.flight_mesh = mesh.morph(self.flight_mesh, profile)
 
     def evaluate(self, radius_m, thickness_m, keep_fields=False) -> Structure:
         t0 = time.perf_counter()
         self.prepare(radius_m, thickness_m)
         t1 = time.perf_counter()
-        res = [fem.solve(self.flight_mesh, self.material, lc.loads, ends=self.ends, element=self.choice.element,
-                         solver=self.solver) for lc in self.load_cases]
+        res = [
+            fem.solve(
+                self.flight_mesh,
+                self.material,
+                lc.loads,
+                ends=self.ends,
+                element=self.choice.element,
+                solver=self.solver,
+            )
+            for lc in self.load_cases
+        ]
         t2 = time.perf_counter()
-        i, out = envelope(self.load_cases, [r.weld_stress_pa for r in res], [r.tip_deflection_m for r in res],
-                          [r.max_von_mises_pa for r in res], [r.peak_away_from_weld_pa for r in res],
-                          effective_outer_radius_m=float(self.flight_mesh.effective_outer_radius_m),
-                          away_offset_m=res[0].away_offset_m, peak_by_offset=tuple(r.peak_by_offset for r in res),
-                          seconds={"mesh": t1 - t0, "fem": t2 - t1})
+        i, out = envelope(
+            self.load_cases,
+            [r.weld_stress_pa for r in res],
+            [r.tip_deflection_m for r in res],
+            [r.max_von_mises_pa for r in res],
+            [r.peak_away_from_weld_pa for r in res],
+            effective_outer_radius_m=float(self.flight_mesh.effective_outer_radius_m),
+            away_offset_m=res[0].away_offset_m,
+            peak_by_offset=tuple(r.peak_by_offset for r in res),
+            seconds={"mesh": t1 - t0, "fem": t2 - t1},
+        )
         return replace(out, fields=(self.flight_mesh, res[i])) if keep_fields else out
 
 

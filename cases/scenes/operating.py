@@ -23,9 +23,11 @@ def _mpa(limits) -> str:
 def _thickness(limits) -> str:
     if limits.edge_thickness_m is None:
         return f"thinnest point >= {limits.min_thickness_m * 1e3:.4g} mm ({limits.thickness_basis})"
-    return (f"thickness >= {limits.min_thickness_fraction:.0%} of new at every radius ({limits.thickness_basis}; "
-            f"{limits.min_thickness_m * 1e3:.4g} mm at the root, "
-            f"{limits.min_thickness_fraction * limits.edge_thickness_m * 1e3:.4g} mm at the edge)")
+    return (
+        f"thickness >= {limits.min_thickness_fraction:.0%} of new at every radius ({limits.thickness_basis}; "
+        f"{limits.min_thickness_m * 1e3:.4g} mm at the root, "
+        f"{limits.min_thickness_fraction * limits.edge_thickness_m * 1e3:.4g} mm at the edge)"
+    )
 
 
 CRITERIA = (
@@ -34,15 +36,25 @@ CRITERIA = (
     Criterion("thickness", _thickness, structural=False, wear_events=True),
     # past the recession limit the bulk slips back past the flight: the load and wear model
     # (a flight carrying the bulk) no longer describes the machine
-    Criterion("edge_recession", lambda lim: f"outer edge recession <= {lim.max_edge_recession_m * 1e3:.4g} mm",
-              structural=False,
-              ends_run="the outer edge receded past its limit (the flight no longer carries the bulk)"),
+    Criterion(
+        "edge_recession",
+        lambda lim: f"outer edge recession <= {lim.max_edge_recession_m * 1e3:.4g} mm",
+        structural=False,
+        ends_run="the outer edge receded past its limit (the flight no longer carries the bulk)",
+    ),
     Criterion("tip_deflection", lambda lim: f"tip deflection <= {lim.max_tip_deflection_m * 1e3:.4g} mm"),
 )
 
 
-def margins(limits, thickness_used: float, effective_outer_radius_m: float, outer_radius_m: float,
-            tip_deflection_m: float, weld_stress_pa: float, peak_away_pa: float) -> dict:
+def margins(
+    limits,
+    thickness_used: float,
+    effective_outer_radius_m: float,
+    outer_radius_m: float,
+    tip_deflection_m: float,
+    weld_stress_pa: float,
+    peak_away_pa: float,
+) -> dict:
     """Every operating criterion's margin, 1 - demand / capacity (1 new, 0 fails); ``thickness_used``
     from ``Limits.thickness_used``."""
     peak = 0.0 if not math.isfinite(peak_away_pa) else peak_away_pa
@@ -82,17 +94,27 @@ class OperatingModel(SceneModel):
         self.model.prepare(radius_m, thickness_m)  # the mesh follows every step
 
     def margins(self, limits, wear: WearView, result) -> dict:
-        return margins(limits, limits.thickness_used(wear.nominal_m, wear.thickness_m), wear.effective_outer_radius_m,
-                       wear.outer_radius_m, result.tip_deflection_m, result.weld_stress_pa,
-                       result.peak_away_from_weld_pa)
+        return margins(
+            limits,
+            limits.thickness_used(wear.nominal_m, wear.thickness_m),
+            wear.effective_outer_radius_m,
+            wear.outer_radius_m,
+            result.tip_deflection_m,
+            result.weld_stress_pa,
+            result.peak_away_from_weld_pa,
+        )
 
     def bound(self, ref, prepared, thickness_m, radius_m):
         s = ref.result(SCENE.name)
         return replace(s, **screening.bounds(reference(s, ref.thickness_m), thickness_m, self.floor_m, radius_m))
 
     def bound_holds(self, ref, solved, radius_m) -> bool:
-        return screening.bound_holds(reference(ref.result(SCENE.name), ref.thickness_m),
-                                     reference(solved.result(SCENE.name), solved.thickness_m), self.floor_m, radius_m)
+        return screening.bound_holds(
+            reference(ref.result(SCENE.name), ref.thickness_m),
+            reference(solved.result(SCENE.name), solved.thickness_m),
+            self.floor_m,
+            radius_m,
+        )
 
 
 class OperatingScene(Scene):
@@ -117,8 +139,11 @@ class OperatingScene(Scene):
     def plot_demands(self, ax, pred, hours) -> list[float]:
         ax.plot(hours, [s.weld_stress_pa / 1e6 for s in pred.history], label="weld stress (MPa)")
         ax.plot(hours, [s.max_von_mises_pa / 1e6 for s in pred.history], label="max von Mises (MPa)", ls=":")
-        life = (f"life {pred.life_hours:,.0f} h, governed by {pred.governing_criterion}" if pred.life_hours is not None
-                else "no criterion trips")
+        life = (
+            f"life {pred.life_hours:,.0f} h, governed by {pred.governing_criterion}"
+            if pred.life_hours is not None
+            else "no criterion trips"
+        )
         ax.set_title(f"Stresses, tip deflection and margins over time ({life})", fontsize=9)
         return [s.tip_deflection_m * 1e6 for s in pred.history]
 

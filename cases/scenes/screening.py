@@ -73,13 +73,15 @@ import math
 import numpy as np
 
 #: Power of the thinning ratio in each demand's bound: bending stress ~ t^-2, deflection ~ t^-3.
-EXPONENTS = {"weld_stress_pa": 2.0, "peak_away_from_weld_pa": 2.0, "max_von_mises_pa": 2.0,
-             "tip_deflection_m": 3.0}
+EXPONENTS = {"weld_stress_pa": 2.0, "peak_away_from_weld_pa": 2.0, "max_von_mises_pa": 2.0, "tip_deflection_m": 3.0}
 #: A step is solved when a bounded structural margin falls to this value (0: could trip).
 TRIP_MARGIN = 0.0
 #: Structural criteria and the snapshot field of their demand.
-DEMANDS = {"weld_stress": "weld_stress_pa", "peak_stress": "peak_away_from_weld_pa",
-           "tip_deflection": "tip_deflection_m"}
+DEMANDS = {
+    "weld_stress": "weld_stress_pa",
+    "peak_stress": "peak_away_from_weld_pa",
+    "tip_deflection": "tip_deflection_m",
+}
 #: Criteria of the jam scene (``cases.scenes.jam_model``) and the ``JamStructure`` field of their demand.
 JAM_DEMANDS = {"jam_patch_stress": "patch_stress_pa", "jam_weld_stress": "weld_stress_pa"}
 #: Power of the thinning ratio in the jam stresses' bounds (bending ~ t^-2): under the patch, of the
@@ -107,8 +109,7 @@ REFERENCE = ("away_offset_m", "peak_by_offset")
 #: Relative slack on the peak's region edge (a quadrature point on the edge counts as inside).
 OFFSET_SLACK = 1e-6
 #: Why a structural evaluation ran (LifePrediction.solves).
-REASONS = ("start", "margin could trip", "root finding", "trip confirmation", "end", "every step",
-           "bound violated")
+REASONS = ("start", "margin could trip", "root finding", "trip confirmation", "end", "every step", "bound violated")
 #: Geometric trips are bisected to this fraction of life.tolerance_hours (the wear state is cheap).
 GEOMETRIC_XTOL = 1.0 / 64.0
 #: Relative slack in the bound check (round-off of two solves of nearly equal geometry).
@@ -178,8 +179,9 @@ def bound_holds(ref: dict, solved: dict, floor_m: float, radius_m: np.ndarray) -
     return True
 
 
-def _band_ratio(t_ref_m: np.ndarray, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray, lo_m: float,
-                hi_m: float) -> float:
+def _band_ratio(
+    t_ref_m: np.ndarray, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray, lo_m: float, hi_m: float
+) -> float:
     """:func:`thinning_ratio` over the radii of [lo_m, hi_m] (and the wear-grid point either side:
     the profile is linear between them)."""
     r = np.asarray(radius_m)
@@ -203,25 +205,39 @@ def jam_bounds(ref, t_ref_m: np.ndarray, patch, t_m: np.ndarray, floor_m: float,
         return dict.fromkeys(JAM_DEMANDS.values(), math.inf)
     force = max(1.0, p0.centre_radius_m / patch.centre_radius_m)  # T_lim / r_c: grows as the edge recedes
     narrowing = max(1.0, (p0.outer_radius_m - p0.inner_radius_m) / (patch.outer_radius_m - patch.inner_radius_m))
-    rho_band = _band_ratio(t_ref_m, t_m, floor_m, radius_m, min(p0.inner_radius_m, patch.inner_radius_m),
-                           max(p0.outer_radius_m, patch.outer_radius_m))
+    rho_band = _band_ratio(
+        t_ref_m,
+        t_m,
+        floor_m,
+        radius_m,
+        min(p0.inner_radius_m, patch.inner_radius_m),
+        max(p0.outer_radius_m, patch.outer_radius_m),
+    )
     r = np.asarray(radius_m)
     rho_root = _band_ratio(t_ref_m, t_m, floor_m, r, r[0], r[0] + ROOT_BAND * float(t_ref_m[0]))
     rho = _band_ratio(t_ref_m, t_m, floor_m, r, r[0], min(p0.inner_radius_m, patch.inner_radius_m))
     if min(rho_band, rho_root, rho) <= 0.0:
         return dict.fromkeys(JAM_DEMANDS.values(), math.inf)
-    return {"patch_stress_pa": ref.patch_stress_pa * rho_band ** -JAM_EXPONENTS["patch_stress_pa"] * force
-            * narrowing ** NARROWING_EXPONENT,
-            "weld_stress_pa": ref.weld_stress_pa * rho_root ** -JAM_EXPONENTS["weld_stress_pa"] * force
-            * rho ** -REDISTRIBUTION_EXPONENT}
+    return {
+        "patch_stress_pa": ref.patch_stress_pa
+        * rho_band ** -JAM_EXPONENTS["patch_stress_pa"]
+        * force
+        * narrowing**NARROWING_EXPONENT,
+        "weld_stress_pa": ref.weld_stress_pa
+        * rho_root ** -JAM_EXPONENTS["weld_stress_pa"]
+        * force
+        * rho**-REDISTRIBUTION_EXPONENT,
+    }
 
 
-def jam_bound_holds(ref, t_ref_m: np.ndarray, solved, t_m: np.ndarray, floor_m: float,
-                    radius_m: np.ndarray) -> bool:
+def jam_bound_holds(ref, t_ref_m: np.ndarray, solved, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray) -> bool:
     """Whether the solved jam state ``solved`` at ``t_m`` respects :func:`jam_bounds` from ``ref``."""
     bound = jam_bounds(ref, t_ref_m, solved.patch, t_m, floor_m, radius_m)
-    return all(getattr(solved, f) <= bound[f] * (1.0 + CHECK_SLACK) + 1e-300 for f in JAM_DEMANDS.values()
-               if math.isfinite(bound[f]))
+    return all(
+        getattr(solved, f) <= bound[f] * (1.0 + CHECK_SLACK) + 1e-300
+        for f in JAM_DEMANDS.values()
+        if math.isfinite(bound[f])
+    )
 
 
 #: Thickness exponent of a structural criterion's demand where it follows the local thickness

@@ -57,8 +57,8 @@ ELEMENT_NAMES = ("HexS2", "Hex2", "TetP2", "TetP1")
 class Rung:
     """One point of the ladder."""
 
-    model: str                    # "plate", "sector", "turn" or "turns"
-    element: str = "HexS2"        # one of ELEMENT_NAMES ("" for the plate)
+    model: str  # "plate", "sector", "turn" or "turns"
+    element: str = "HexS2"  # one of ELEMENT_NAMES ("" for the plate)
     radial_elements: int = 10
     thickness_layers: int = 2
     turns: int = 1
@@ -92,10 +92,16 @@ class Rung:
         if self.model == "plate":
             return ModelChoice(name="plate", element=element)
         g = case["mesh.radial_grading"] ** (10.0 / self.radial_elements)
-        return ModelChoice(name=self.model, element=element, turns=self.turns, sector_deg=case["fem.sector_deg"],
-                           radial_elements=self.radial_elements, thickness_layers=self.thickness_layers,
-                           radial_grading=g,
-                           circumferential_elements=sector_elements(case) if self.model == "sector" else None)
+        return ModelChoice(
+            name=self.model,
+            element=element,
+            turns=self.turns,
+            sector_deg=case["fem.sector_deg"],
+            radial_elements=self.radial_elements,
+            thickness_layers=self.thickness_layers,
+            radial_grading=g,
+            circumferential_elements=sector_elements(case) if self.model == "sector" else None,
+        )
 
 
 def rung_of(choice: ModelChoice) -> Rung:
@@ -105,14 +111,19 @@ def rung_of(choice: ModelChoice) -> Rung:
     element = "TetP1" if choice.element == STUDY_TETP1 else choice.element
     if choice.name == "plate":
         return Rung("plate", "")
-    return Rung(choice.name, element, choice.radial_elements, choice.thickness_layers,
-                choice.turns if choice.name == "turns" else 1)
+    return Rung(
+        choice.name,
+        element,
+        choice.radial_elements,
+        choice.thickness_layers,
+        choice.turns if choice.name == "turns" else 1,
+    )
 
 
 #: Order assumed in the two-level estimate (observed on the LX-200 flight: 1.6-2.1 on 5x1..40x8, 1.4 finer).
 ASSUMED_ORDER = 1.5
 #: Richardson factor 2^p / (2^p - 1) that turns |f_h - f_h/2| into an estimate of f_h's error.
-RICHARDSON_FACTOR = 2.0 ** ASSUMED_ORDER / (2.0 ** ASSUMED_ORDER - 1.0)
+RICHARDSON_FACTOR = 2.0**ASSUMED_ORDER / (2.0**ASSUMED_ORDER - 1.0)
 #: Quantities the estimate (and the target) is about.
 QUANTITIES = ("weld_stress_pa", "tip_deflection_m")
 
@@ -134,10 +145,10 @@ class Estimate:
     """A model choice and its estimated relative error."""
 
     choice: ModelChoice
-    relative_error: float                 # worst over QUANTITIES and states
-    errors: dict                          # quantity -> estimated relative error
-    method: str                           # how it was estimated
-    reason: str                           # why this model family
+    relative_error: float  # worst over QUANTITIES and states
+    errors: dict  # quantity -> estimated relative error
+    method: str  # how it was estimated
+    reason: str  # why this model family
     target: float | None = None
     values: dict = field(default_factory=dict)  # quantity -> value of the chosen rung (worn state)
     seconds: float = 0.0
@@ -149,16 +160,25 @@ class Estimate:
     def describe(self) -> str:
         """One line for the terminal."""
         e = self.errors
-        text = (f"estimated model error {self.relative_error:.2%} (weld stress {e['weld_stress_pa']:.2%}, tip "
-                f"deflection {e['tip_deflection_m']:.2%}; {self.method})")
+        text = (
+            f"estimated model error {self.relative_error:.2%} (weld stress {e['weld_stress_pa']:.2%}, tip "
+            f"deflection {e['tip_deflection_m']:.2%}; {self.method})"
+        )
         if self.target is not None:
             text += f"; target {self.target:.2%} {'met' if self.meets_target else 'NOT met'}"
         return text
 
     def summary(self) -> dict:
-        return {"model": self.choice.label, "estimated_relative_error": self.relative_error,
-                "estimated_errors": dict(self.errors), "target": self.target, "meets_target": self.meets_target,
-                "method": self.method, "reason": self.reason, "seconds": self.seconds}
+        return {
+            "model": self.choice.label,
+            "estimated_relative_error": self.relative_error,
+            "estimated_errors": dict(self.errors),
+            "target": self.target,
+            "meets_target": self.meets_target,
+            "method": self.method,
+            "reason": self.reason,
+            "seconds": self.seconds,
+        }
 
 
 # ---------------------------------------------------------------- the scene
@@ -166,8 +186,10 @@ def scene_features(case: Case) -> dict[str, str]:
     """Features of the scene a helical-periodic sector cannot represent (name -> why)."""
     out = {}
     if case["fem.model"] == "turns":
-        out["end_turns"] = (f"fem.model = 'turns' ({case['fem.turns']} open turns): the end turns of the "
-                            "screw, which a helical-periodic sector cannot represent")
+        out["end_turns"] = (
+            f"fem.model = 'turns' ({case['fem.turns']} open turns): the end turns of the "
+            "screw, which a helical-periodic sector cannot represent"
+        )
     elif case["fem.model"] == "turn":
         out["whole_turn"] = "fem.model = 'turn': a translation-periodic whole turn was asked for"
     # axially varying wear: none in this version (wear.evolution's state is t(r) only)
@@ -178,8 +200,9 @@ def plate_admissible(case: Case) -> list[str]:
     """Why the closed-form plate may not represent this scene (empty: admissible)."""
     from fem.plate import plate_validity_warnings
 
-    return plate_validity_warnings(case["flight.pitch_m"], case["flight.inner_radius_m"],
-                                   case["flight.outer_radius_m"], case["flight.thickness_m"])
+    return plate_validity_warnings(
+        case["flight.pitch_m"], case["flight.inner_radius_m"], case["flight.outer_radius_m"], case["flight.thickness_m"]
+    )
 
 
 def scene_states(case: Case) -> list[tuple[str, np.ndarray, np.ndarray]]:
@@ -221,30 +244,36 @@ class _Evaluator:
 
 def two_level(coarse: dict, fine: dict) -> dict:
     """quantity -> estimated relative error of the coarse solution (worst over the states)."""
-    return {q: float(np.max(np.abs(coarse[q] - fine[q]) / np.abs(fine[q])) * RICHARDSON_FACTOR)
-            for q in QUANTITIES}
+    return {q: float(np.max(np.abs(coarse[q] - fine[q]) / np.abs(fine[q])) * RICHARDSON_FACTOR) for q in QUANTITIES}
 
 
 def _estimate_fe(ev: _Evaluator, rung: Rung) -> tuple[dict, str]:
     probe = rung.as_sector() if rung.model != "sector" else rung
     errs = two_level(ev.values(probe), ev.values(probe.finer()))
-    how = (f"two-level: {probe.label} against {probe.finer().mesh} (h/2), "
-           f"x {RICHARDSON_FACTOR:.3f} (order {ASSUMED_ORDER:g})")
+    how = (
+        f"two-level: {probe.label} against {probe.finer().mesh} (h/2), "
+        f"x {RICHARDSON_FACTOR:.3f} (order {ASSUMED_ORDER:g})"
+    )
     if probe is not rung:
         how += f"; the {rung.model_label} cross-section error estimated on the sector with the same mesh"
     return errs, how
 
 
-def estimate(case: Case, choice: ModelChoice, target: float | None = None, *, _ev: _Evaluator | None = None,
-             reason: str = "pinned") -> Estimate:
+def estimate(
+    case: Case,
+    choice: ModelChoice,
+    target: float | None = None,
+    *,
+    _ev: _Evaluator | None = None,
+    reason: str = "pinned",
+) -> Estimate:
     """The estimated relative error of ``choice`` on ``case`` (a pinned model)."""
     t0 = time.perf_counter()
     ev = _ev or _Evaluator(case)
     rung = rung_of(choice)
     if rung.model == "plate":
         # the FE rung compared with must be several times more accurate than the target itself
-        fe = next((r for r in LADDER if max(_estimate_fe(ev, r)[0].values()) <= 0.25 * (target or 0.01)),
-                  LADDER[-1])
+        fe = next((r for r in LADDER if max(_estimate_fe(ev, r)[0].values()) <= 0.25 * (target or 0.01)), LADDER[-1])
         fe_err, _ = _estimate_fe(ev, fe)
         pv, fv = ev.values(rung), ev.values(fe)
         errs = {q: float(np.max(np.abs(pv[q] - fv[q]) / np.abs(fv[q]))) + fe_err[q] for q in QUANTITIES}
@@ -252,8 +281,16 @@ def estimate(case: Case, choice: ModelChoice, target: float | None = None, *, _e
     else:
         errs, how = _estimate_fe(ev, rung)
     vals = {q: float(ev.values(rung)[q][-1]) for q in QUANTITIES} if rung.model in ("plate", "sector") else {}
-    return Estimate(choice=choice, relative_error=max(errs.values()), errors=errs, method=how, reason=reason,
-                    target=target, values=vals, seconds=time.perf_counter() - t0)
+    return Estimate(
+        choice=choice,
+        relative_error=max(errs.values()),
+        errors=errs,
+        method=how,
+        reason=reason,
+        target=target,
+        values=vals,
+        seconds=time.perf_counter() - t0,
+    )
 
 
 def candidates(case: Case) -> tuple[list[Rung], str]:
@@ -263,8 +300,7 @@ def candidates(case: Case) -> tuple[list[Rung], str]:
         model = "turns" if "end_turns" in feats else "turn"
         turns = case["fem.turns"] if model == "turns" else 1
         el = case["fem.element"]
-        return ([Rung(model, el, nr, nl, turns) for nr, nl in TURN_LEVELS],
-                "; ".join(feats.values()))
+        return ([Rung(model, el, nr, nl, turns) for nr, nl in TURN_LEVELS], "; ".join(feats.values()))
     out = list(LADDER)
     why = "helical-periodic sector: the wear and the load vary with radius only"
     bad = plate_admissible(case)
@@ -349,12 +385,19 @@ def life_error(pred, est: Estimate) -> float | None:
 
 # ---------------------------------------------------------------- moved
 #: Names that moved to the scenes (issue 21): the per-scene model choice is each scene's own.
-MOVED = {"choose_scene": "cases.scenes.choose_scene", "select_jam": "cases.scenes.jam.select_jam",
-         "jam_ladder": "cases.scenes.jam.jam_ladder", "JAM_REASON": "cases.scenes.jam.JAM_REASON",
-         "JAM_QUANTITIES": "cases.scenes.jam.JAM_QUANTITIES", "SCENES": "cases.scenes.names()"}
+MOVED = {
+    "choose_scene": "cases.scenes.choose_scene",
+    "select_jam": "cases.scenes.jam.select_jam",
+    "jam_ladder": "cases.scenes.jam.jam_ladder",
+    "JAM_REASON": "cases.scenes.jam.JAM_REASON",
+    "JAM_QUANTITIES": "cases.scenes.jam.JAM_QUANTITIES",
+    "SCENES": "cases.scenes.names()",
+}
 
 
 def __getattr__(name: str):
     if name in MOVED:
-        raise AttributeError(f"cases.scenes.selection.{name} moved to {MOVED[name]} (issue 21: each scene chooses its model)")
+        raise AttributeError(
+            f"cases.scenes.selection.{name} moved to {MOVED[name]} (issue 21: each scene chooses its model)"
+        )
     raise AttributeError(f"module 'cases.scenes.selection' has no attribute {name!r}")

@@ -14,5 +14,13 @@ from .spec import Design, Sweep, load_sweep
 from .store import read_results
 from .throughput import throughput_kg_per_s
 
-__all__ = ["Backend", "Design", "Sweep", "SweepResult", "load_sweep", "read_results", "run_sweep",
-           "throughput_kg_per_s"]
+__all__ = [
+    "Backend",
+    "Design",
+    "Sweep",
+    "SweepResult",
+    "load_sweep",
+    "read_results",
+    "run_sweep",
+    "throughput_kg_per_s",
+]

@@ -51,8 +51,9 @@ class Backend:
     def __post_init__(self):
         if self.kind not in KINDS:
             raise CaseError(f"--executor = {self.kind!r}: allowed one of {', '.join(KINDS)}")
-        if self.workers is not None and (isinstance(self.workers, bool) or not isinstance(self.workers, int)
-                                         or self.workers < 1):
+        if self.workers is not None and (
+            isinstance(self.workers, bool) or not isinstance(self.workers, int) or self.workers < 1
+        ):
             raise CaseError(f"--workers = {self.workers!r}: allowed a whole number >= 1")
         if self.scheduler is not None:
             check_address(self.scheduler)
@@ -83,8 +84,9 @@ class Backend:
 def check_address(address: str) -> None:
     m = _ADDRESS.match(address)
     if not m or not 1 <= int(m.group(3)) <= 65535:
-        raise CaseError(f"--scheduler = {address!r}: allowed tcp://HOST:PORT with PORT in [1, 65535], "
-                        "e.g. tcp://127.0.0.1:8786")
+        raise CaseError(
+            f"--scheduler = {address!r}: allowed tcp://HOST:PORT with PORT in [1, 65535], e.g. tcp://127.0.0.1:8786"
+        )
 
 
 def _serial(tasks: Sequence[Mapping[str, Any]]) -> Iterator[dict[str, Any]]:
@@ -109,17 +111,20 @@ def _env(extra: Mapping[str, str]):
 
 def _processes(tasks: Sequence[Mapping[str, Any]], n: int) -> Iterator[dict[str, Any]]:
     with _env(BLAS_ENV):
-        pool = ProcessPoolExecutor(max_workers=n, mp_context=get_context("spawn"),
-                                   initializer=pin_blas_threads, initargs=(os.getpid(),))
+        pool = ProcessPoolExecutor(
+            max_workers=n, mp_context=get_context("spawn"), initializer=pin_blas_threads, initargs=(os.getpid(),)
+        )
         futures = [pool.submit(run_task, t) for t in tasks]
     try:
         for fut in as_completed(futures):
             try:
                 yield fut.result()
             except BrokenProcessPool:
-                raise CaseError("--executor = 'processes': a worker process died (a crash inside a design); "
-                                "finished rows are kept; allowed: --resume, or --executor dask, which "
-                                "records such a design as an error") from None
+                raise CaseError(
+                    "--executor = 'processes': a worker process died (a crash inside a design); "
+                    "finished rows are kept; allowed: --resume, or --executor dask, which "
+                    "records such a design as an error"
+                ) from None
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
@@ -133,16 +138,24 @@ def connect_client(backend: Backend):
         try:
             return Client(backend.scheduler, timeout=backend.connect_timeout_s), None
         except (OSError, TimeoutError):
-            raise CaseError(f"--scheduler = {backend.scheduler!r}: no Dask scheduler answered within "
-                            f"{backend.connect_timeout_s:g} s; allowed the address that 'dask scheduler' "
-                            "prints, e.g. tcp://127.0.0.1:8786") from None
+            raise CaseError(
+                f"--scheduler = {backend.scheduler!r}: no Dask scheduler answered within "
+                f"{backend.connect_timeout_s:g} s; allowed the address that 'dask scheduler' "
+                "prints, e.g. tcp://127.0.0.1:8786"
+            ) from None
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
     environ.update(BLAS_ENV)
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
         # loopback only; no dashboard, and the scheduler's HTTP server on a free port
-        cluster = LocalCluster(n_workers=backend.n_workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR,
-                               scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
+        cluster = LocalCluster(
+            n_workers=backend.n_workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+        )
     return Client(cluster), cluster
 
 
@@ -165,8 +178,13 @@ def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]
                 msg = one_line(exc)
                 if type(exc).__name__ == "KilledWorker":
                     msg = f"a worker process died running this design (a crash, e.g. in Gmsh): {msg}"
-                yield {"design_id": ids[fut.key], "status": "error", "error": msg,
-                       "error_type": type(exc).__name__, "user_error": 0}
+                yield {
+                    "design_id": ids[fut.key],
+                    "status": "error",
+                    "error": msg,
+                    "error_type": type(exc).__name__,
+                    "user_error": 0,
+                }
             fut.release()
     finally:
         client.cancel([f for f in futures if not f.done()])

@@ -53,8 +53,10 @@ def flight_volume_m3(case: Case) -> float:
     """The new flight's sheet volume over the screw length (module doc)."""
     pitch = case["flight.pitch_m"]
     if pitch <= 0.0:
-        raise CaseError(f"flight.pitch_m = {pitch!r}: the flight mass needs a helicoid; allowed > 0 with a "
-                        "flight_mass_kg requirement or objective")
+        raise CaseError(
+            f"flight.pitch_m = {pitch!r}: the flight mass needs a helicoid; allowed > 0 with a "
+            "flight_mass_kg requirement or objective"
+        )
     ri, ra = case["flight.inner_radius_m"], case["flight.outer_radius_m"]
     x, w = np.polynomial.legendre.leggauss(POINTS)
     r = 0.5 * (ra - ri) * x + 0.5 * (ra + ri)
@@ -65,7 +67,7 @@ def flight_volume_m3(case: Case) -> float:
     else:
         c2 = (pitch / (2.0 * math.pi)) ** 2
         s = np.sqrt(r * r + c2)
-        per_turn = 2.0 * math.pi * float(np.sum(w * (t - t ** 3 * c2 / (3.0 * s ** 4)) * s))
+        per_turn = 2.0 * math.pi * float(np.sum(w * (t - t**3 * c2 / (3.0 * s**4)) * s))
     return per_turn * case["flight.length_m"] / pitch
 
 
@@ -113,8 +115,9 @@ def jam_margin(case: Case) -> float:
     return 1.0 - max(js.patch_stress_pa, js.weld_stress_pa) / allow
 
 
-def metrics(case: Case, reqs: Requirements, life_row: Mapping[str, Any] | None = None,
-            life_runner=None) -> dict[str, Any]:
+def metrics(
+    case: Case, reqs: Requirements, life_row: Mapping[str, Any] | None = None, life_runner=None
+) -> dict[str, Any]:
     """Every quantity ``reqs`` compares or ranks by, as flat row columns; ``life_row``: the design's
     nominal life row (``LifePrediction.row()``), the reference of the life at the quantile;
     ``life_runner``: Case -> such a row, for the prior's samples that need their own life."""
@@ -145,19 +148,31 @@ def _life(case: Case, reqs: Requirements, life_row, life_runner) -> dict[str, An
 
         life_row = run_design(case)
     if "life_hours" not in life_row:
-        raise CaseError(f"requirements.life_hours_min: the runner's row has no life_hours (its keys: "
-                        f"{', '.join(sorted(life_row)) or 'none'}); allowed a life runner, e.g. cases.life:run_design")
+        raise CaseError(
+            f"requirements.life_hours_min: the runner's row has no life_hours (its keys: "
+            f"{', '.join(sorted(life_row)) or 'none'}); allowed a life runner, e.g. cases.life:run_design"
+        )
     if reqs.life_quantile is None:
         life = life_row.get("life_hours")
         bound = life is None
-        return {"design_life_hours": case["life.max_hours"] if bound else life,
-                "design_life_lower_bound": int(bound), "design_life_method": "nominal", "design_life_lives": 0}
+        return {
+            "design_life_hours": case["life.max_hours"] if bound else life,
+            "design_life_lower_bound": int(bound),
+            "design_life_method": "nominal",
+            "design_life_lives": 0,
+        }
     from ..uncertainty.quantile import life_at_quantile
 
-    lq = life_at_quantile(case, life_row, reqs.life_quantile, reqs.life_quantile_keys, reqs.life_samples,
-                          runner=life_runner)
-    return {"design_life_hours": lq.life_hours, "design_life_lower_bound": int(lq.lower_bound),
-            "design_life_method": lq.method, "design_life_lives": lq.lives, "life_quantile": reqs.life_quantile}
+    lq = life_at_quantile(
+        case, life_row, reqs.life_quantile, reqs.life_quantile_keys, reqs.life_samples, runner=life_runner
+    )
+    return {
+        "design_life_hours": lq.life_hours,
+        "design_life_lower_bound": int(lq.lower_bound),
+        "design_life_method": lq.method,
+        "design_life_lives": lq.lives,
+        "life_quantile": reqs.life_quantile,
+    }
 
 
 def lower_bounds(row: Mapping[str, Any]) -> tuple[str, ...]:

@@ -104,15 +104,22 @@ def _size(nbytes: float) -> str:
 
 
 @lru_cache(maxsize=256)
-def _jam_factor(radial: int, layers: int, steps: int, lump_m: float, clearance_m: float, ri_m: float,
-                ra_m: float) -> float:
+def _jam_factor(
+    radial: int, layers: int, steps: int, lump_m: float, clearance_m: float, ri_m: float, ra_m: float
+) -> float:
     """The jam scene's cost against the default mesh's (the solve-time law of ``cases.scenes.budget``); the
     patch's width depends on the geometry only (no drive torque needed: a design costs microseconds)."""
     from ..scenes import budget
     from ..scenes.jam_model import JamSetup, focus_nodes
 
-    setup = JamSetup(torque_limit_nm=1.0, lump_size_m=lump_m, clearance_m=clearance_m, friction=0.0,
-                     inner_radius_m=ri_m, outer_radius_m=ra_m)
+    setup = JamSetup(
+        torque_limit_nm=1.0,
+        lump_size_m=lump_m,
+        clearance_m=clearance_m,
+        friction=0.0,
+        inner_radius_m=ri_m,
+        outer_radius_m=ra_m,
+    )
     patch = setup.patch(ra_m)
     nc = focus_nodes(patch.half_angle_rad, steps).size - 1 if patch is not None else 1
     dofs = budget.structured_dofs(radial, nc, layers, "HexS2", "open")
@@ -129,9 +136,15 @@ def design_seconds(case) -> float:
     if est is not None:
         default = model_estimate(case, ModelChoice(circumferential_elements=1))
         seconds += LIFE_SOLVES * max(0.0, est.seconds - default.seconds)
-    jam = _jam_factor(case["jam.radial_elements"], case["jam.thickness_layers"], case["jam.patch_steps"],
-                      case["jam.lump_size_m"], case["casing.clearance_m"], case["flight.inner_radius_m"],
-                      case["flight.outer_radius_m"])
+    jam = _jam_factor(
+        case["jam.radial_elements"],
+        case["jam.thickness_layers"],
+        case["jam.patch_steps"],
+        case["jam.lump_size_m"],
+        case["casing.clearance_m"],
+        case["flight.inner_radius_m"],
+        case["flight.outer_radius_m"],
+    )
     if case["jam.enabled"]:
         seconds += JAM_SECONDS_PER_DESIGN * jam
     return seconds + requirement_seconds(case, seconds, jam)
@@ -149,8 +162,11 @@ def requirement_seconds(case, life_seconds: float, jam_factor: float = 1.0) -> f
     if reqs is None:
         return 0.0
     extra = JAM_MARGIN_SECONDS * jam_factor if "jam_margin" in reqs.quantities else 0.0
-    if "design_life_hours" in reqs.quantities and reqs.life_quantile is not None \
-            and sampled_keys(case, reqs.life_quantile_keys):
+    if (
+        "design_life_hours" in reqs.quantities
+        and reqs.life_quantile is not None
+        and sampled_keys(case, reqs.life_quantile_keys)
+    ):
         extra += reqs.life_samples * life_seconds
     return extra
 

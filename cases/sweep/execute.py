@@ -31,8 +31,20 @@ DEFAULT_RUNNER = "cases.life:run_design"
 BLAS_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 #: row fields the machinery owns; a runner key with one of these names is stored as ``out.<name>``
-RESERVED = ("design_id", "seq", "label", "status", "error", "error_type", "wall_s", "worker",
-            "finished_utc", "throughput_kg_per_s", "case_json", "user_error")
+RESERVED = (
+    "design_id",
+    "seq",
+    "label",
+    "status",
+    "error",
+    "error_type",
+    "wall_s",
+    "worker",
+    "finished_utc",
+    "throughput_kg_per_s",
+    "case_json",
+    "user_error",
+)
 
 _RUN_LOCK = threading.Lock()
 
@@ -44,6 +56,7 @@ def resolve_runner(runner: str | Runner) -> Runner:
     mod, sep, func = str(runner).partition(":")
     if not sep or not mod or not func:
         from ..input.errors import CaseError
+
         raise CaseError(f"--runner = {runner!r}: allowed module:function, e.g. {DEFAULT_RUNNER}")
     return getattr(importlib.import_module(mod), func)
 
@@ -71,8 +84,13 @@ def one_line(exc: BaseException) -> str:
 
 def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
     """Run one design; return its row (status ``ok`` or ``error``)."""
-    row: dict[str, Any] = {"design_id": task["design_id"], "status": "ok", "error": None,
-                           "error_type": None, "user_error": None}
+    row: dict[str, Any] = {
+        "design_id": task["design_id"],
+        "status": "ok",
+        "error": None,
+        "error_type": None,
+        "user_error": None,
+    }
     t0 = time.perf_counter()
     with _RUN_LOCK:
         try:
@@ -86,8 +104,12 @@ def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
             for k, v in out.items():
                 row[f"out.{k}" if k in RESERVED else k] = _plain(v)
         except Exception as exc:  # noqa: BLE001 - recorded in the store, never stops the sweep
-            row.update(status="error", error=one_line(exc), error_type=type(exc).__name__,
-                       user_error=int(bool(getattr(type(exc), "user_error", False))))
+            row.update(
+                status="error",
+                error=one_line(exc),
+                error_type=type(exc).__name__,
+                user_error=int(bool(getattr(type(exc), "user_error", False))),
+            )
     row["wall_s"] = time.perf_counter() - t0
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     row["finished_utc"] = datetime.now(UTC).isoformat(timespec="milliseconds")
@@ -111,5 +133,6 @@ def pin_blas_threads(parent_pid: int | None = None) -> None:
     otherwise leave its pool's workers waiting on their queue for ever)."""
     os.environ.update(BLAS_ENV)
     if parent_pid is not None:
-        threading.Thread(target=_exit_when_orphaned, args=(parent_pid,), daemon=True,
-                         name="flightlife-orphan-watch").start()
+        threading.Thread(
+            target=_exit_when_orphaned, args=(parent_pid,), daemon=True, name="flightlife-orphan-watch"
+        ).start()

@@ -6,8 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 
-def latin_hypercube(bounds: Sequence[tuple[str, float, float]], samples: int,
-                    seed: int) -> list[dict[str, Any]]:
+def latin_hypercube(bounds: Sequence[tuple[str, float, float]], samples: int, seed: int) -> list[dict[str, Any]]:
     """``samples`` points over the box ``bounds`` = [(key, lo, hi), ...].
 
     Each key's range is cut into ``samples`` equal strata and every stratum

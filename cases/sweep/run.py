@@ -45,12 +45,12 @@ class SweepResult:
     """What one invocation did."""
 
     store_path: str
-    n_designs: int   # in the sweep
-    n_skipped: int   # already done (resume)
-    n_run: int       # run by this invocation
-    n_ok: int        # of n_run
-    n_error: int     # of n_run
-    wall_s: float    # from the first submission to the last row
+    n_designs: int  # in the sweep
+    n_skipped: int  # already done (resume)
+    n_run: int  # run by this invocation
+    n_ok: int  # of n_run
+    n_error: int  # of n_run
+    wall_s: float  # from the first submission to the last row
     n_failed: int = 0  # designs of the sweep whose stored row is ``error`` when the run ends
 
     @property
@@ -62,9 +62,13 @@ def plan_rows(sweep: Sweep) -> list[dict[str, Any]]:
     """The store's planned row for every design: id, position, label, inputs, throughput."""
     rows = []
     for d in sweep.designs:
-        row: dict[str, Any] = {"design_id": d.design_id, "seq": d.seq, "label": d.label,
-                               "case_json": canonical_json(d.case),
-                               "throughput_kg_per_s": _throughput(d.case)}
+        row: dict[str, Any] = {
+            "design_id": d.design_id,
+            "seq": d.seq,
+            "label": d.label,
+            "case_json": canonical_json(d.case),
+            "throughput_kg_per_s": _throughput(d.case),
+        }
         for k in sweep.input_keys:
             v = d.case[k]
             row[k] = int(v) if isinstance(v, bool) else v
@@ -98,12 +102,16 @@ def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:
     if damage is not None:
         if resume:
             return  # salvaged under the store's lock (run_sweep)
-        raise CaseError(f"--out = {str(out_dir)!r}: its results store is damaged ({damage}); allowed: "
-                        "--resume, which moves it aside, keeps the finished rows it can still read "
-                        "and runs the rest, or a new --out folder")
+        raise CaseError(
+            f"--out = {str(out_dir)!r}: its results store is damaged ({damage}); allowed: "
+            "--resume, which moves it aside, keeps the finished rows it can still read "
+            "and runs the rest, or a new --out folder"
+        )
     if not resume:
-        raise CaseError(f"--out = {str(out_dir)!r}: holds a results store already; "
-                        "allowed: --resume to continue it, or a new folder")
+        raise CaseError(
+            f"--out = {str(out_dir)!r}: holds a results store already; "
+            "allowed: --resume to continue it, or a new folder"
+        )
     conn = store.connect(path)
     try:
         stale = set(store.ids_by_status(conn)) - {d.design_id for d in sweep.designs}
@@ -112,20 +120,31 @@ def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:
         conn.close()
     now = requirements_text(sweep)
     if checked != now:
-        raise CaseError(f"--resume: {str(path)!r} holds verdicts against other requirements ({checked}); "
-                        f"{Path(sweep.path).name} now has {now}; allowed: the same [requirements], or a new "
-                        "--out folder")
+        raise CaseError(
+            f"--resume: {str(path)!r} holds verdicts against other requirements ({checked}); "
+            f"{Path(sweep.path).name} now has {now}; allowed: the same [requirements], or a new "
+            "--out folder"
+        )
     if stale:
-        raise CaseError(f"--resume: {str(path)!r} holds {len(stale)} designs that are not in "
-                        f"{Path(sweep.path).name} (was the sweep or its base case edited?); "
-                        "allowed: the same sweep, or a new --out folder")
+        raise CaseError(
+            f"--resume: {str(path)!r} holds {len(stale)} designs that are not in "
+            f"{Path(sweep.path).name} (was the sweep or its base case edited?); "
+            "allowed: the same sweep, or a new --out folder"
+        )
 
 
-def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend(),
-              runner: str | Runner = DEFAULT_RUNNER, resume: bool = False,
-              retry_errors: bool = False, progress: bool = True,
-              on_row: Callable[[Mapping[str, Any]], None] | None = None,
-              client=None) -> SweepResult:
+def run_sweep(
+    sweep: Sweep,
+    out_dir: str | Path,
+    *,
+    backend: Backend = Backend(),
+    runner: str | Runner = DEFAULT_RUNNER,
+    resume: bool = False,
+    retry_errors: bool = False,
+    progress: bool = True,
+    on_row: Callable[[Mapping[str, Any]], None] | None = None,
+    client=None,
+) -> SweepResult:
     """Run every design of ``sweep`` not yet done; one store row per design in ``out_dir``.
 
     ``client``: an already connected :class:`distributed.Client` to run on (with
@@ -144,8 +163,11 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
             workers = len(client.scheduler_info().get("workers", {}))
             print(f"flightlife sweep: {backend.describe()} ({workers} workers connected)", file=sys.stderr)
     if progress:
-        print(f"flightlife sweep: {len(todo):,} of {len(sweep.designs):,} designs to run; "
-              f"{describe(len(todo), max(1, workers), runner == DEFAULT_RUNNER, [d.case for d in todo])}", file=sys.stderr)
+        print(
+            f"flightlife sweep: {len(todo):,} of {len(sweep.designs):,} designs to run; "
+            f"{describe(len(todo), max(1, workers), runner == DEFAULT_RUNNER, [d.case for d in todo])}",
+            file=sys.stderr,
+        )
     try:
         out.mkdir(parents=True, exist_ok=True)
         lock = store.lock(out)  # one sweep per store at a time; released when this process ends
@@ -153,8 +175,10 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
         conn = store.create(store.store_path(out))
         try:
             todo = _planned(conn, sweep, runner, recovered, retry_errors)
-            tasks = [{"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source,
-                      "runner": runner} for d in todo]
+            tasks = [
+                {"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source, "runner": runner}
+                for d in todo
+            ]
             t0 = time.perf_counter()
             n_ok, n_err = _record_rows(conn, tasks, backend, client, progress, on_row)
             wall = time.perf_counter() - t0
@@ -171,18 +195,33 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, backend: Backend = Backend()
             client.close()
         if cluster is not None:
             cluster.close()
-    return SweepResult(store_path=str(store.store_path(out)), n_designs=len(sweep.designs),
-                       n_skipped=len(sweep.designs) - len(tasks), n_run=n_ok + n_err,
-                       n_ok=n_ok, n_error=n_err, wall_s=wall, n_failed=n_failed)
+    return SweepResult(
+        store_path=str(store.store_path(out)),
+        n_designs=len(sweep.designs),
+        n_skipped=len(sweep.designs) - len(tasks),
+        n_run=n_ok + n_err,
+        n_ok=n_ok,
+        n_error=n_err,
+        wall_s=wall,
+        n_failed=n_failed,
+    )
 
 
 def _planned(conn, sweep: Sweep, runner, recovered: list, retry_errors: bool) -> list:
     """The store's plan written (with the rows salvaged from a killed run), and the designs still to run."""
-    store.plan(conn, plan_rows(sweep), {
-        "sweep_file": str(Path(sweep.path).resolve()), "base_case": sweep.base_path,
-        "input_keys": list(sweep.input_keys), "swept_keys": list(sweep.swept_keys),
-        "runner": runner if isinstance(runner, str) else f"{runner.__module__}:{runner.__qualname__}",
-        "n_designs": len(sweep.designs), "requirements": requirements_text(sweep)})
+    store.plan(
+        conn,
+        plan_rows(sweep),
+        {
+            "sweep_file": str(Path(sweep.path).resolve()),
+            "base_case": sweep.base_path,
+            "input_keys": list(sweep.input_keys),
+            "swept_keys": list(sweep.swept_keys),
+            "runner": runner if isinstance(runner, str) else f"{runner.__module__}:{runner.__qualname__}",
+            "n_designs": len(sweep.designs),
+            "requirements": requirements_text(sweep),
+        },
+    )
     planned = {d.design_id for d in sweep.designs}
     for row in recovered:
         if row["design_id"] in planned:
@@ -225,8 +264,11 @@ def _salvage(path: Path, n_designs: int) -> list[dict[str, Any]]:
         return []
     # rowids run 1..(designs ever planned); the margin covers designs planned by an earlier run
     aside, rows = store.salvage(path, max_rowid=2 * n_designs + 1000)
-    print(f"flightlife sweep: {str(path)!r} was damaged ({damage}); moved to {str(aside)!r}; "
-          f"{len(rows)} finished rows recovered, the other designs run again", file=sys.stderr)
+    print(
+        f"flightlife sweep: {str(path)!r} was damaged ({damage}); moved to {str(aside)!r}; "
+        f"{len(rows)} finished rows recovered, the other designs run again",
+        file=sys.stderr,
+    )
     return rows
 
 
@@ -251,5 +293,4 @@ def _bar(total: int, progress: bool):
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="design", desc="sweep", file=sys.stderr, dynamic_ncols=True,
-                smoothing=0.1)
+    return tqdm(total=total, unit="design", desc="sweep", file=sys.stderr, dynamic_ncols=True, smoothing=0.1)

@@ -88,8 +88,9 @@ class Sweep:
         """The design check's :class:`cases.input.requirements.Requirements`, or None."""
         from ..input.requirements import parse_requirements
 
-        return parse_requirements(dict(self.base.requirements), self.base.uncertainty) \
-            if self.base.requirements else None
+        return (
+            parse_requirements(dict(self.base.requirements), self.base.uncertainty) if self.base.requirements else None
+        )
 
 
 def _err(where: str, msg: str) -> CaseError:
@@ -166,9 +167,14 @@ def _parse_lhs(where: str, raw: Any) -> list[dict[str, Any]]:
     for k, r in ranges.items():
         _check_key(where, k, r)
         if KEYS[k].kind is not float:
-            raise _err(where, f'lhs.ranges."{k}" = {r!r}: allowed only number keys; put {KEYS[k].kind.__name__} keys in [grid]')
-        ok = (isinstance(r, list) and len(r) == 2
-              and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r))
+            raise _err(
+                where, f'lhs.ranges."{k}" = {r!r}: allowed only number keys; put {KEYS[k].kind.__name__} keys in [grid]'
+            )
+        ok = (
+            isinstance(r, list)
+            and len(r) == 2
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r)
+        )
         if not ok:
             raise _err(where, f'lhs.ranges."{k}" = {r!r}: allowed [lo, hi], two numbers')
         if not r[0] < r[1]:
@@ -195,17 +201,21 @@ def _check_quantile_keys(where: str, base: Case, varied: set[str]) -> None:
     keys = list(req.get("life_quantile_keys") or base.uncertainty)
     clash = [k for k in keys if k in varied]
     if clash:
-        raise _err(where, f"requirements.life_quantile_keys = {keys!r}: {', '.join(clash)} is set by the sweep "
-                          "(the prior is centred on the base case's value, not each design's); allowed keys the "
-                          "sweep does not set: list life_quantile_keys without them")
+        raise _err(
+            where,
+            f"requirements.life_quantile_keys = {keys!r}: {', '.join(clash)} is set by the sweep "
+            "(the prior is centred on the base case's value, not each design's); allowed keys the "
+            "sweep does not set: list life_quantile_keys without them",
+        )
 
 
 def _describe(overrides: Mapping[str, Any]) -> str:
     return ", ".join(f"{k}={v!r}" for k, v in overrides.items())
 
 
-def load_sweep(path: str | Path, overrides: Iterable[str] = (), max_designs: int | None = DEFAULT_MAX_DESIGNS,
-               workers: int = 1) -> Sweep:
+def load_sweep(
+    path: str | Path, overrides: Iterable[str] = (), max_designs: int | None = DEFAULT_MAX_DESIGNS, workers: int = 1
+) -> Sweep:
     """Parse a sweep file and validate every design; raise :class:`CaseError` on any problem.
 
     ``overrides``: ``key=value`` texts applied to the base case (``--set``).
@@ -219,14 +229,20 @@ def load_sweep(path: str | Path, overrides: Iterable[str] = (), max_designs: int
             raise _err(where, f"{k}: unknown key; allowed: {', '.join(TOP_KEYS)}")
     n = count_designs(raw)
     if max_designs is not None and n > max_designs:
-        raise _err(where, f"{n:,} designs ({describe(n, workers)}): allowed at most --max-designs = "
-                          f"{max_designs:,}; sweep fewer values or raise --max-designs")
+        raise _err(
+            where,
+            f"{n:,} designs ({describe(n, workers)}): allowed at most --max-designs = "
+            f"{max_designs:,}; sweep fewer values or raise --max-designs",
+        )
     base_name = raw.get("base")
     if not isinstance(base_name, str) or not base_name:
         raise _err(where, f"base = {base_name!r}: allowed the path of a case file, relative to the sweep file")
     base_path = (p.parent / base_name).resolve()
     if not base_path.is_file():
-        raise _err(where, f"base = {base_name!r}: no such file {str(base_path)!r}; allowed a case file relative to the sweep file")
+        raise _err(
+            where,
+            f"base = {base_name!r}: no such file {str(base_path)!r}; allowed a case file relative to the sweep file",
+        )
     overrides = tuple(overrides)
     base = load_case(base_path, overrides)
     if "requirements" in raw:
@@ -237,14 +253,21 @@ def load_sweep(path: str | Path, overrides: Iterable[str] = (), max_designs: int
     for text in overrides:
         key = text.split("=", 1)[0].strip()
         if key in owner:
-            raise CaseError(f"--set {text!r}: {key} is set by {where} itself; allowed --set keys the sweep "
-                            "file does not set")
+            raise CaseError(
+                f"--set {text!r}: {key} is set by {where} itself; allowed --set keys the sweep file does not set"
+            )
 
     designs = _designs(where, base, factors, input_keys)
     swept = tuple(k for k in input_keys if len({repr(dict(d.overrides).get(k)) for d in designs}) > 1)
     _check_quantile_keys(where, base, set(input_keys))
-    return Sweep(path=str(p), base_path=str(base_path), base=base, input_keys=tuple(input_keys),
-                 swept_keys=swept, designs=tuple(designs))
+    return Sweep(
+        path=str(p),
+        base_path=str(base_path),
+        base=base,
+        input_keys=tuple(input_keys),
+        swept_keys=swept,
+        designs=tuple(designs),
+    )
 
 
 def _factors(where: str, raw: dict) -> list[list[dict[str, Any]]]:
@@ -272,7 +295,10 @@ def _owners(where: str, factors: list) -> tuple[dict[str, int], list[str]]:
                 if k == "label":
                     continue
                 if owner.setdefault(k, i) != i:
-                    raise _err(where, f'"{k}": set in two parts of the sweep; allowed in one of [set], [grid], [[design]], [lhs] only')
+                    raise _err(
+                        where,
+                        f'"{k}": set in two parts of the sweep; allowed in one of [set], [grid], [[design]], [lhs] only',
+                    )
                 if k not in input_keys:
                     input_keys.append(k)
 

@@ -39,10 +39,18 @@ from ..input.schema import KEYS
 STORE_NAME = "results.sqlite"
 
 _FIXED = (
-    ("design_id", "TEXT PRIMARY KEY"), ("seq", "INTEGER"), ("label", "TEXT"),
-    ("status", "TEXT NOT NULL"), ("error", "TEXT"), ("error_type", "TEXT"),
-    ("user_error", "INTEGER"), ("wall_s", "REAL"), ("worker", "TEXT"), ("finished_utc", "TEXT"),
-    ("throughput_kg_per_s", "REAL"), ("case_json", "TEXT"),
+    ("design_id", "TEXT PRIMARY KEY"),
+    ("seq", "INTEGER"),
+    ("label", "TEXT"),
+    ("status", "TEXT NOT NULL"),
+    ("error", "TEXT"),
+    ("error_type", "TEXT"),
+    ("user_error", "INTEGER"),
+    ("wall_s", "REAL"),
+    ("worker", "TEXT"),
+    ("finished_utc", "TEXT"),
+    ("throughput_kg_per_s", "REAL"),
+    ("case_json", "TEXT"),
 )
 
 
@@ -70,8 +78,10 @@ def lock(out_dir: str | Path):
         fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         f.close()
-        raise CaseError(f"--out = {str(out_dir)!r}: another sweep is running on this store; "
-                        "allowed: one sweep per --out folder at a time") from None
+        raise CaseError(
+            f"--out = {str(out_dir)!r}: another sweep is running on this store; "
+            "allowed: one sweep per --out folder at a time"
+        ) from None
     return f
 
 
@@ -140,18 +150,21 @@ def plan(conn: sqlite3.Connection, rows: Iterable[Mapping[str, Any]], info: Mapp
             names = list(row)
             cur = conn.execute(
                 f"INSERT OR IGNORE INTO designs ({', '.join(q(n) for n in names)}, status) "
-                f"VALUES ({', '.join('?' for _ in names)}, 'pending')", [row[n] for n in names])
+                f"VALUES ({', '.join('?' for _ in names)}, 'pending')",
+                [row[n] for n in names],
+            )
             if cur.rowcount:
                 added += 1
             else:
-                conn.execute("UPDATE designs SET seq = ?, label = ? WHERE design_id = ?",
-                             (row["seq"], row["label"], row["design_id"]))
+                conn.execute(
+                    "UPDATE designs SET seq = ?, label = ? WHERE design_id = ?",
+                    (row["seq"], row["label"], row["design_id"]),
+                )
         stamp = datetime.now(UTC).isoformat(timespec="seconds")
         conn.execute("INSERT OR IGNORE INTO meta VALUES ('created_utc', ?)", (stamp,))
         conn.execute("INSERT OR REPLACE INTO meta VALUES ('updated_utc', ?)", (stamp,))
         for k, v in info.items():
-            conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)",
-                         (k, v if isinstance(v, str) else json.dumps(v)))
+            conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (k, v if isinstance(v, str) else json.dumps(v)))
     return added
 
 
@@ -170,8 +183,11 @@ def record(conn: sqlite3.Connection, row: Mapping[str, Any]) -> None:
 def reset(conn: sqlite3.Connection, design_ids: Iterable[str]) -> None:
     """Mark designs pending again (``--retry-errors``)."""
     with conn:
-        conn.executemany("UPDATE designs SET status = 'pending', error = NULL, error_type = NULL, "
-                         "user_error = NULL WHERE design_id = ?", [(d,) for d in design_ids])
+        conn.executemany(
+            "UPDATE designs SET status = 'pending', error = NULL, error_type = NULL, "
+            "user_error = NULL WHERE design_id = ?",
+            [(d,) for d in design_ids],
+        )
 
 
 def read_results(path: str | Path):
@@ -185,8 +201,10 @@ def read_results(path: str | Path):
     try:
         return pd.read_sql("SELECT * FROM designs ORDER BY seq", conn)
     except (sqlite3.DatabaseError, pd.errors.DatabaseError) as exc:
-        raise CaseError(f"results store = {str(p)!r}: cannot be read ({exc}); allowed an intact store "
-                        "(flightlife sweep SWEEP --out DIR --resume recovers the readable rows)") from None
+        raise CaseError(
+            f"results store = {str(p)!r}: cannot be read ({exc}); allowed an intact store "
+            "(flightlife sweep SWEEP --out DIR --resume recovers the readable rows)"
+        ) from None
     finally:
         conn.close()
 

@@ -34,8 +34,11 @@ def throughput_kg_per_s(case: Case) -> float:
     if case["flight.pitch_m"] <= 0:
         return 0.0
     f, b, kin = _parts(case)
-    return sum(d.share * mass_flow.mass_flow_kg_per_s(f, b, wear.OperatingPoint(speed_rpm=d.speed_rpm, fill=d.fill), kin)
-               for d in case.duty if d.speed_rpm > 0)
+    return sum(
+        d.share * mass_flow.mass_flow_kg_per_s(f, b, wear.OperatingPoint(speed_rpm=d.speed_rpm, fill=d.fill), kin)
+        for d in case.duty
+        if d.speed_rpm > 0
+    )
 
 
 def upper_bound_kg_per_s(case: Case) -> float:

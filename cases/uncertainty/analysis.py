@@ -55,16 +55,18 @@ def _advice(points: int, g: int, pinned: bool) -> str:
     """How to get ``points`` Sobol' points (``--sobol-samples`` when the caller pinned it)."""
     if pinned:
         return f"--sobol-samples {points} (with --samples at least {points}) gives {points}"
-    return (f"--samples {points * (2 + g):,} or more gives {points} (the indices take N / (2 + g) points, "
-            f"g = {g} geometry keys)")
+    return (
+        f"--samples {points * (2 + g):,} or more gives {points} (the indices take N / (2 + g) points, "
+        f"g = {g} geometry keys)"
+    )
 
 
 @dataclass(frozen=True, eq=False)
 class Distribution:
     design: Design
     uncertain: tuple[Uncertain, ...]
-    rows: list            # one per sample of A
-    nominal: dict         # the deterministic life's row
+    rows: list  # one per sample of A
+    nominal: dict  # the deterministic life's row
     statistics: dict
     sensitivity: dict | None
     cost: dict
@@ -74,18 +76,33 @@ class Distribution:
         return lives_array(self.rows)[0]
 
     def summary(self) -> dict[str, Any]:
-        return {"samples": self.design.n, "seed": self.design.seed,
-                "uncertain": {u.key: u.describe() for u in self.uncertain},
-                "nominal_life_hours": self.nominal.get("life_hours"),
-                "nominal_governing": self.nominal.get("governing_criterion"),
-                "statistics": self.statistics, "sensitivity": self.sensitivity,
-                "sensitivity_skipped": self.sensitivity_skipped,
-                "qmc_marginal_error": marginal_error(self.design.a_unit), "cost": self.cost}
+        return {
+            "samples": self.design.n,
+            "seed": self.design.seed,
+            "uncertain": {u.key: u.describe() for u in self.uncertain},
+            "nominal_life_hours": self.nominal.get("life_hours"),
+            "nominal_governing": self.nominal.get("governing_criterion"),
+            "statistics": self.statistics,
+            "sensitivity": self.sensitivity,
+            "sensitivity_skipped": self.sensitivity_skipped,
+            "qmc_marginal_error": marginal_error(self.design.a_unit),
+            "cost": self.cost,
+        }
 
 
-def life_distribution(case: Case, n: int, *, seed: int = 0, by_hours: Sequence[float] = (),
-                      out_dir: str | Path, backend: Backend = Backend("serial"), runner: Any = DEFAULT_RUNNER,
-                      resume: bool = False, progress: bool = False, n_sobol: int | None = None) -> Distribution:
+def life_distribution(
+    case: Case,
+    n: int,
+    *,
+    seed: int = 0,
+    by_hours: Sequence[float] = (),
+    out_dir: str | Path,
+    backend: Backend = Backend("serial"),
+    runner: Any = DEFAULT_RUNNER,
+    resume: bool = False,
+    progress: bool = False,
+    n_sobol: int | None = None,
+) -> Distribution:
     """Sample the case's ``[uncertainty]``, run every life, return the statistics."""
     unc = uncertain_keys(case)
     ns = default_n_sobol(case, unc, n) if n_sobol is None else n_sobol
@@ -102,8 +119,7 @@ def life_distribution(case: Case, n: int, *, seed: int = 0, by_hours: Sequence[f
         parts += [des.b, des.ab.reshape(d * n_s, d)]
     parts.append(nominal)
     values = np.vstack(parts)
-    out = run_samples(case, des.keys, values, out_dir, backend=backend, runner=runner, resume=resume,
-                      progress=progress)
+    out = run_samples(case, des.keys, values, out_dir, backend=backend, runner=runner, resume=resume, progress=progress)
     rows = out["rows"]
     rows_a = rows[:n_a]
     stats_ = life_statistics(rows_a, by_hours, case["life.max_hours"])
@@ -112,15 +128,31 @@ def life_distribution(case: Case, n: int, *, seed: int = 0, by_hours: Sequence[f
         cap = case["life.max_hours"]
         life_all, ok_all = lives_array(rows)
         f = np.minimum(life_all, cap)
-        f_a, f_b = f[:n_s], f[n_a:n_a + n_s]
-        f_ab = f[n_a + n_s:n_a + n_s + d * n_s].reshape(d, n_s)
-        good = ok_all[:n_s].all() and ok_all[n_a:n_a + n_s * (d + 1)].all()
+        f_a, f_b = f[:n_s], f[n_a : n_a + n_s]
+        f_ab = f[n_a + n_s : n_a + n_s + d * n_s].reshape(d, n_s)
+        good = ok_all[:n_s].all() and ok_all[n_a : n_a + n_s * (d + 1)].all()
         sens = sobol(f_a, f_b, f_ab, des.keys, seed) if good else None
         why = skip_reason(n_s, sens)
         if why is not None:
             need = points_for_interval(n_s, widest_interval(sens)[0])
-            skipped, sens = f"{why}; {_advice(need, g, n_sobol is not None)} (the width falls about as 1 / sqrt(points))", None
-    cost = {"lives_run": out["run"], "lives_skipped": out["skipped"], "groups": out["groups"],
-            "samples_total": len(rows), "seconds": out["seconds"]}
-    return Distribution(design=des, uncertain=unc, rows=rows_a, nominal=rows[-1], statistics=stats_,
-                        sensitivity=sens, cost=cost, sensitivity_skipped=skipped)
+            skipped, sens = (
+                f"{why}; {_advice(need, g, n_sobol is not None)} (the width falls about as 1 / sqrt(points))",
+                None,
+            )
+    cost = {
+        "lives_run": out["run"],
+        "lives_skipped": out["skipped"],
+        "groups": out["groups"],
+        "samples_total": len(rows),
+        "seconds": out["seconds"],
+    }
+    return Distribution(
+        design=des,
+        uncertain=unc,
+        rows=rows_a,
+        nominal=rows[-1],
+        statistics=stats_,
+        sensitivity=sens,
+        cost=cost,
+        sensitivity_skipped=skipped,
+    )

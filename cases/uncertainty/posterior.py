@@ -36,8 +36,9 @@ class Likelihood:
         key = tuple(x_row[self.geo].tolist())
         if key not in self._models:
             c = self.case.with_overrides({k: float(v) for k, v in zip(self.keys, x_row)})
-            self._models[key] = [(*adapters.wear_setup(c, i.radius_m), float(self._scale(x_row)[0]))
-                                 for i in self.data.items]
+            self._models[key] = [
+                (*adapters.wear_setup(c, i.radius_m), float(self._scale(x_row)[0])) for i in self.data.items
+            ]
         return self._models[key]
 
     def _scale(self, x: np.ndarray) -> np.ndarray:
@@ -84,8 +85,8 @@ def _normalised(logw: np.ndarray) -> np.ndarray:
 class Posterior:
     keys: tuple[str, ...]
     uncertain: tuple[Uncertain, ...]
-    x: np.ndarray          # (n, d) weighted points
-    weights: np.ndarray    # (n,), sum 1
+    x: np.ndarray  # (n, d) weighted points
+    weights: np.ndarray  # (n,), sum 1
     ess: float
     rounds: int
     beta: float
@@ -110,20 +111,24 @@ class Posterior:
             mean = float(np.sum(self.weights * self.x[:, j]))
             sd = float(np.sqrt(np.sum(self.weights * (self.x[:, j] - mean) ** 2)))
             prior = u.ppf(np.array([0.05, 0.5, 0.95]))
-            out[u.key] = {"prior": {"P5": float(prior[0]), "P50": float(prior[1]), "P95": float(prior[2])},
-                          "posterior": {"P5": float(q[0]), "P50": float(q[1]), "P95": float(q[2]),
-                                        "mean": mean, "sd": sd}}
+            out[u.key] = {
+                "prior": {"P5": float(prior[0]), "P50": float(prior[1]), "P95": float(prior[2])},
+                "posterior": {"P5": float(q[0]), "P50": float(q[1]), "P95": float(q[2]), "mean": mean, "sd": sd},
+            }
         return out
 
 
-def posterior(case: Case, uncertain: Sequence[Uncertain], data: Inspections, n: int = 1024, seed: int = 0,
-              max_rounds: int = 30) -> Posterior:
+def posterior(
+    case: Case, uncertain: Sequence[Uncertain], data: Inspections, n: int = 1024, seed: int = 0, max_rounds: int = 30
+) -> Posterior:
     """The posterior of the uncertain keys given the inspections (module doc)."""
     uncertain = tuple(uncertain)
     d = len(uncertain)
     if d == 0:
-        raise CaseError("--inspection with --samples: the case has no [uncertainty]; allowed a case with at least "
-                        "one uncertain key to update (docs/uncertainty.md)")
+        raise CaseError(
+            "--inspection with --samples: the case has no [uncertainty]; allowed a case with at least "
+            "one uncertain key to update (docs/uncertainty.md)"
+        )
     keys = tuple(u.key for u in uncertain)
     loglik = Likelihood(case, keys, data)
     rng = np.random.default_rng(seed)
@@ -136,9 +141,14 @@ def posterior(case: Case, uncertain: Sequence[Uncertain], data: Inspections, n: 
         else:
             n_def = max(1, n // 10)
             z = np.vstack([rng.multivariate_normal(mu, cov, size=n - n_def), rng.standard_normal((n_def, d))])
-        logq = np.logaddexp(np.log(0.9) + stats.multivariate_normal(mu, cov, allow_singular=True).logpdf(z),
-                            np.log(0.1) + stats.multivariate_normal(np.zeros(d), np.eye(d)).logpdf(z)) \
-            if rounds > 1 else stats.multivariate_normal(np.zeros(d), np.eye(d)).logpdf(z)
+        logq = (
+            np.logaddexp(
+                np.log(0.9) + stats.multivariate_normal(mu, cov, allow_singular=True).logpdf(z),
+                np.log(0.1) + stats.multivariate_normal(np.zeros(d), np.eye(d)).logpdf(z),
+            )
+            if rounds > 1
+            else stats.multivariate_normal(np.zeros(d), np.eye(d)).logpdf(z)
+        )
         logp = -0.5 * np.sum(z * z, axis=1) - 0.5 * d * math.log(2 * math.pi)
         ll = loglik(_to_x(uncertain, z))
         logw = logp + ll - logq
@@ -160,5 +170,6 @@ def posterior(case: Case, uncertain: Sequence[Uncertain], data: Inspections, n: 
         if beta < 1.0:
             cov *= 1.5  # wider than the tempered fit: the next round must still cover the posterior
     x = _to_x(uncertain, z)
-    return Posterior(keys=keys, uncertain=uncertain, x=x, weights=_normalised(logw), ess=_ess(logw),
-                     rounds=rounds, beta=beta)
+    return Posterior(
+        keys=keys, uncertain=uncertain, x=x, weights=_normalised(logw), ess=_ess(logw), rounds=rounds, beta=beta
+    )

@@ -42,8 +42,8 @@ SEED = 0
 class LifeQuantile:
     life_hours: float
     lower_bound: bool
-    method: str         # "time scaling" or "time scaling x N samples"
-    lives: int          # lives run for it beyond the design's nominal one
+    method: str  # "time scaling" or "time scaling x N samples"
+    lives: int  # lives run for it beyond the design's nominal one
 
 
 def _prior(case: Case, keys: Sequence[str]):
@@ -103,8 +103,14 @@ def sampled_keys(case: Case, keys: Sequence[str] = ()) -> tuple[str, ...]:
     return tuple(u.key for u in _prior(case, keys) if u.key not in exps)
 
 
-def life_at_quantile(case: Case, life_row: Mapping[str, Any], q: float, keys: Sequence[str] = (),
-                     samples: int = 8, runner: Callable[[Case], Mapping[str, Any]] | None = None) -> LifeQuantile:
+def life_at_quantile(
+    case: Case,
+    life_row: Mapping[str, Any],
+    q: float,
+    keys: Sequence[str] = (),
+    samples: int = 8,
+    runner: Callable[[Case], Mapping[str, Any]] | None = None,
+) -> LifeQuantile:
     """The life of ``case`` at quantile ``q`` over its prior's ``keys`` (all: empty); ``life_row``:
     the nominal life's row (``life_hours``); ``runner``: Case -> row for the geometry samples
     (default ``cases.life.run_design``). See the module doc."""
@@ -125,9 +131,12 @@ def life_at_quantile(case: Case, life_row: Mapping[str, Any], q: float, keys: Se
             from ..life import run_design as runner
         unit = sobol_unit(len(geo), samples, SEED + 1)
         base = case.deterministic()
-        lives = [runner(base.with_overrides({u.key: float(u.ppf(unit[j:j + 1, i])[0])
-                                             for i, u in enumerate(geo)})).get("life_hours")
-                 for j in range(samples)]
+        lives = [
+            runner(base.with_overrides({u.key: float(u.ppf(unit[j : j + 1, i])[0]) for i, u in enumerate(geo)})).get(
+                "life_hours"
+            )
+            for j in range(samples)
+        ]
         method, n_run = f"time scaling x {samples} samples", samples
     reached = np.array([v is not None and math.isfinite(float(v)) for v in lives])
     life = np.array([float(v) if r else horizon for v, r in zip(lives, reached)])

@@ -37,8 +37,14 @@ def plan(case: Case, keys: Sequence[str], values: np.ndarray) -> tuple[list[Grou
             seen[did] = len(designs)
             designs.append(Design(did, len(designs), None, g.overrides, ref))
     input_keys = tuple(keys) + (("life.max_hours",) if "life.max_hours" not in keys else ())
-    sweep = Sweep(path=case.source or "case", base_path=case.source, base=base, input_keys=input_keys,
-                  swept_keys=tuple(keys), designs=tuple(designs))
+    sweep = Sweep(
+        path=case.source or "case",
+        base_path=case.source,
+        base=base,
+        input_keys=input_keys,
+        swept_keys=tuple(keys),
+        designs=tuple(designs),
+    )
     return groups, sweep
 
 
@@ -51,9 +57,18 @@ def _rows(path: Path) -> dict[str, dict[str, Any]]:
         conn.close()
 
 
-def run_samples(case: Case, keys: Sequence[str], values: np.ndarray, out_dir: str | Path, *,
-                backend: Backend = Backend("serial"), runner: Any = "cases.life:run_design",
-                resume: bool = False, progress: bool = False, start_hours: float = 0.0) -> dict[str, Any]:
+def run_samples(
+    case: Case,
+    keys: Sequence[str],
+    values: np.ndarray,
+    out_dir: str | Path,
+    *,
+    backend: Backend = Backend("serial"),
+    runner: Any = "cases.life:run_design",
+    resume: bool = False,
+    progress: bool = False,
+    start_hours: float = 0.0,
+) -> dict[str, Any]:
     """Every sample's life row (in order), and how many lives ran.
 
     Returns ``{"rows": [...], "groups": G, "designs": D, "run": R, "skipped": S, "seconds": s}``;
@@ -76,5 +91,11 @@ def run_samples(case: Case, keys: Sequence[str], values: np.ndarray, out_dir: st
                 row = {**scale_row(ref, f, max_hours, start_hours), "status": "ok", "error": None}
             row["group"] = gi
             rows[i] = row
-    return {"rows": rows, "groups": len(groups), "designs": len(sweep.designs), "run": res.n_run,
-            "skipped": res.n_skipped, "seconds": res.wall_s}
+    return {
+        "rows": rows,
+        "groups": len(groups),
+        "designs": len(sweep.designs),
+        "run": res.n_run,
+        "skipped": res.n_skipped,
+        "seconds": res.wall_s,
+    }

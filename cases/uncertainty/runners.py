@@ -22,5 +22,8 @@ def thickness_life(case: Case) -> dict:
     t_s = wm.time_to_thickness(st, case["failure.min_thickness_fraction"] * case["flight.thickness_m"])
     hours = t_s / SECONDS_PER_HOUR
     reached = np.isfinite(hours) and hours <= case["life.max_hours"]
-    return {"life_hours": hours if reached else None, "governing_criterion": "thickness" if reached else None,
-            "trip_hours.thickness": hours if reached else None}
+    return {
+        "life_hours": hours if reached else None,
+        "governing_criterion": "thickness" if reached else None,
+        "trip_hours.thickness": hours if reached else None,
+    }

@@ -30,10 +30,10 @@ from ..input.errors import CaseError
 @dataclass(frozen=True, eq=False)
 class Design:
     keys: tuple[str, ...]
-    a_unit: np.ndarray      # (N, d) in [0, 1)
-    a: np.ndarray           # (N, d) input values
-    b: np.ndarray           # (n_sobol, d)
-    ab: np.ndarray          # (d, n_sobol, d): ab[i] = a[:n_sobol] with column i from b
+    a_unit: np.ndarray  # (N, d) in [0, 1)
+    a: np.ndarray  # (N, d) input values
+    b: np.ndarray  # (n_sobol, d)
+    ab: np.ndarray  # (d, n_sobol, d): ab[i] = a[:n_sobol] with column i from b
     seed: int
 
     @property

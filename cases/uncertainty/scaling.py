@@ -56,9 +56,9 @@ def rate_exponents(case: Case) -> dict[str, float]:
 class Group:
     """Samples sharing their geometry keys: one reference life, each member a time factor."""
 
-    overrides: tuple[tuple[str, Any], ...]   # of the reference case (every uncertain key)
-    members: tuple[int, ...]                  # rows of the flattened sample table
-    factors: tuple[float, ...]                # f_j = s_ref / s_j, in (0, 1]
+    overrides: tuple[tuple[str, Any], ...]  # of the reference case (every uncertain key)
+    members: tuple[int, ...]  # rows of the flattened sample table
+    factors: tuple[float, ...]  # f_j = s_ref / s_j, in (0, 1]
 
 
 def group_samples(case: Case, keys: Sequence[str], values: np.ndarray) -> list[Group]:
@@ -78,8 +78,7 @@ def group_samples(case: Case, keys: Sequence[str], values: np.ndarray) -> list[G
     for rows in by_geo.values():
         ref = min(rows, key=lambda i: s[i])
         over = tuple((keys[j], float(values[ref, j])) for j in range(len(keys)))
-        groups.append(Group(overrides=over, members=tuple(rows),
-                            factors=tuple(float(s[ref] / s[i]) for i in rows)))
+        groups.append(Group(overrides=over, members=tuple(rows), factors=tuple(float(s[ref] / s[i]) for i in rows)))
     return groups
 
 
@@ -105,6 +104,9 @@ def scale_row(ref: Mapping[str, Any], factor: float, max_hours: float, start_hou
     done = {c: t for c, t in trips.items() if t is not None}
     gov = min(done, key=done.get) if done else None
     life = done[gov] if gov else None
-    return {"life_hours": life, "governing_criterion": gov,
-            "remaining_hours": None if life is None else life - start_hours,
-            **{f"trip_hours.{c}": t for c, t in trips.items()}}
+    return {
+        "life_hours": life,
+        "governing_criterion": gov,
+        "remaining_hours": None if life is None else life - start_hours,
+        **{f"trip_hours.{c}": t for c, t in trips.items()},
+    }

@@ -46,6 +46,7 @@ MIN_SOBOL_POINTS = 8
 #: reported from 32 points (--samples 192) on; the width falls about as 1 / sqrt(points).
 MAX_INDEX_INTERVAL = 0.5
 
+
 def lives_array(rows: Sequence[dict[str, Any]]) -> tuple[np.ndarray, np.ndarray]:
     """Lives (inf: not reached) and an ``ok`` mask, from sample rows."""
     ok = np.array([r.get("status", "ok") == "ok" for r in rows], dtype=bool)
@@ -73,8 +74,12 @@ def _finite(v: float) -> float | None:
     return float(v) if math.isfinite(v) else None
 
 
-def life_statistics(rows: Sequence[dict[str, Any]], by_hours: Sequence[float] = (), max_hours: float = math.inf,
-                    start_hours: float = 0.0) -> dict[str, Any]:
+def life_statistics(
+    rows: Sequence[dict[str, Any]],
+    by_hours: Sequence[float] = (),
+    max_hours: float = math.inf,
+    start_hours: float = 0.0,
+) -> dict[str, Any]:
     """P5 / P50 / P95 with intervals, mean, P(fail by H), governing shares of a sample."""
     life, ok = lives_array(rows)
     n_err = int((~ok).sum())
@@ -104,8 +109,9 @@ def life_statistics(rows: Sequence[dict[str, Any]], by_hours: Sequence[float] = 
     return out
 
 
-def sobol(f_a: np.ndarray, f_b: np.ndarray, f_ab: np.ndarray, keys: Sequence[str], seed: int = 0,
-          level: float = 0.95) -> dict[str, Any] | None:
+def sobol(
+    f_a: np.ndarray, f_b: np.ndarray, f_ab: np.ndarray, keys: Sequence[str], seed: int = 0, level: float = 0.95
+) -> dict[str, Any] | None:
     """First-order and total Sobol' indices with bootstrap intervals; None for a constant output."""
     f_a, f_b, f_ab = (np.asarray(v, dtype=float) for v in (f_a, f_b, f_ab))
     n = f_a.size
@@ -113,8 +119,9 @@ def sobol(f_a: np.ndarray, f_b: np.ndarray, f_ab: np.ndarray, keys: Sequence[str
         return None
     if f_ab.shape[0] == 1:  # scipy collapses the d = 1 shapes: add an input the output ignores
         f_ab = np.vstack([f_ab, f_a[None, :]])
-    res = stats.sobol_indices(func={"f_A": f_a[None, :], "f_B": f_b[None, :], "f_AB": f_ab[:, None, :]}, n=n,
-                              rng=np.random.default_rng(seed))
+    res = stats.sobol_indices(
+        func={"f_A": f_a[None, :], "f_B": f_b[None, :], "f_AB": f_ab[:, None, :]}, n=n, rng=np.random.default_rng(seed)
+    )
     # one output: scipy returns shape (d,) here (docs: (s, d))
     s1, st = np.ravel(res.first_order), np.ravel(res.total_order)
     d = f_ab.shape[0]
@@ -127,17 +134,32 @@ def sobol(f_a: np.ndarray, f_b: np.ndarray, f_ab: np.ndarray, keys: Sequence[str
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # BCa is degenerate for an index that is exactly 0 or 1
-        boot = stats.bootstrap([np.arange(n)], statistic, method="BCa", n_resamples=N_RESAMPLES,
-                               confidence_level=level, vectorized=False, rng=np.random.default_rng(seed))
+        boot = stats.bootstrap(
+            [np.arange(n)],
+            statistic,
+            method="BCa",
+            n_resamples=N_RESAMPLES,
+            confidence_level=level,
+            vectorized=False,
+            rng=np.random.default_rng(seed),
+        )
     lo, hi = np.ravel(boot.confidence_interval.low), np.ravel(boot.confidence_interval.high)
     c1, ct = (lo[:d], hi[:d]), (lo[d:], hi[d:])
-    out = {"n": n, "level": level, "seed": seed,
-           "method": f"scipy.stats.sobol_indices (Saltelli 2010 / Jansen), BCa bootstrap CI ({N_RESAMPLES} resamples)",
-           "indices": {}}
+    out = {
+        "n": n,
+        "level": level,
+        "seed": seed,
+        "method": f"scipy.stats.sobol_indices (Saltelli 2010 / Jansen), BCa bootstrap CI ({N_RESAMPLES} resamples)",
+        "indices": {},
+    }
     for j, k in enumerate(keys):
-        out["indices"][k] = {"first": float(s1[j]), "first_ci": [float(c1[0][j]), float(c1[1][j])],
-                             "total": float(st[j]), "total_ci": [float(ct[0][j]), float(ct[1][j])]}
-    out["sum_first"] = float(np.sum(s1[:len(keys)]))
+        out["indices"][k] = {
+            "first": float(s1[j]),
+            "first_ci": [float(c1[0][j]), float(c1[1][j])],
+            "total": float(st[j]),
+            "total_ci": [float(ct[0][j]), float(ct[1][j])],
+        }
+    out["sum_first"] = float(np.sum(s1[: len(keys)]))
     return out
 
 
@@ -155,6 +177,7 @@ def saltelli_2010(f_a: np.ndarray, f_b: np.ndarray, f_ab: np.ndarray) -> tuple[n
 def widest_interval(sens: dict[str, Any]) -> tuple[float, str, str]:
     """(width, key, "first" or "total") of the widest 95 % interval of a :func:`sobol` result, each
     interval clipped to [0, 1], the range of an index."""
+
     def clipped(ci):
         return max(0.0, min(ci[1], 1.0) - max(ci[0], 0.0))
 
@@ -165,17 +188,21 @@ def skip_reason(n_points: int, sens: dict[str, Any] | None) -> str | None:
     """Why the Sobol' indices of ``n_points`` are not a result (None: they are): fewer points than
     :data:`MIN_SOBOL_POINTS`, or an interval of ``sens`` wider than :data:`MAX_INDEX_INTERVAL`."""
     if n_points < MIN_SOBOL_POINTS:
-        return (f"{n_points} points are below {MIN_SOBOL_POINTS}, the fewest whose bootstrap interval means "
-                f"anything ({n_points} points have {math.comb(2 * n_points - 1, n_points):,} distinct resamples, "
-                f"{MIN_SOBOL_POINTS} have {math.comb(2 * MIN_SOBOL_POINTS - 1, MIN_SOBOL_POINTS):,}, against the "
-                f"{N_RESAMPLES} drawn)")
+        return (
+            f"{n_points} points are below {MIN_SOBOL_POINTS}, the fewest whose bootstrap interval means "
+            f"anything ({n_points} points have {math.comb(2 * n_points - 1, n_points):,} distinct resamples, "
+            f"{MIN_SOBOL_POINTS} have {math.comb(2 * MIN_SOBOL_POINTS - 1, MIN_SOBOL_POINTS):,}, against the "
+            f"{N_RESAMPLES} drawn)"
+        )
     if sens is None:
         return None
     width, key, order = widest_interval(sens)
     if width > MAX_INDEX_INTERVAL:
-        return (f"with {n_points} points the 95 % bootstrap interval of {key}'s {order}-order index covers "
-                f"{width:.2f} of [0, 1], more than {MAX_INDEX_INTERVAL:g}: it cannot say whether the key explains "
-                "most of the life's variance or little of it")
+        return (
+            f"with {n_points} points the 95 % bootstrap interval of {key}'s {order}-order index covers "
+            f"{width:.2f} of [0, 1], more than {MAX_INDEX_INTERVAL:g}: it cannot say whether the key explains "
+            "most of the life's variance or little of it"
+        )
     return None
 
 

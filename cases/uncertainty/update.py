@@ -77,9 +77,9 @@ class RateFit:
     key: str
     nominal: float
     factor: float
-    sd_log: float                     # sd of ln factor (Laplace); inf: the readings carry no rate information
-    method: str                       # "weighted least squares" or "maximum a posteriori"
-    prior: str | None                 # the prior's description for MAP
+    sd_log: float  # sd of ln factor (Laplace); inf: the readings carry no rate information
+    method: str  # "weighted least squares" or "maximum a posteriori"
+    prior: str | None  # the prior's description for MAP
     readings: int
     campaigns_hours: tuple[float, ...]
     sigma_m: float
@@ -98,23 +98,37 @@ class RateFit:
 
     def summary(self) -> dict[str, Any]:
         lo, hi = self.interval()
-        return {"key": self.key, "method": self.method, "prior": self.prior, "nominal": self.nominal,
-                "fitted": self.value, "factor": self.factor, "sd_ln": _finite(self.sd_log),
-                "interval90": [_finite(lo), _finite(hi)], "readings": self.readings,
-                "campaigns_hours": list(self.campaigns_hours), "gauge_sigma_m": self.sigma_m,
-                "rms_residual_m": self.rms_residual_m,
-                "worst_residual": {"residual_m": self.worst_residual[0], "radius_m": self.worst_residual[1],
-                                   "operating_hours": self.worst_residual[2]}}
+        return {
+            "key": self.key,
+            "method": self.method,
+            "prior": self.prior,
+            "nominal": self.nominal,
+            "fitted": self.value,
+            "factor": self.factor,
+            "sd_ln": _finite(self.sd_log),
+            "interval90": [_finite(lo), _finite(hi)],
+            "readings": self.readings,
+            "campaigns_hours": list(self.campaigns_hours),
+            "gauge_sigma_m": self.sigma_m,
+            "rms_residual_m": self.rms_residual_m,
+            "worst_residual": {
+                "residual_m": self.worst_residual[0],
+                "radius_m": self.worst_residual[1],
+                "operating_hours": self.worst_residual[2],
+            },
+        }
 
     def describe(self) -> str:
         n = len(self.campaigns_hours)
         lo, hi = self.interval()
         band = f" [{lo:.4g}, {hi:.4g}] (90 %)" if math.isfinite(lo) else " (the readings carry no wear to learn from)"
-        return (f"wear rate from {n} inspection{'s' if n != 1 else ''} ({self.readings} readings at "
-                f"{', '.join(f'{h:,.0f}' for h in self.campaigns_hours)} h; {self.method}"
-                f"{', prior ' + self.prior if self.prior else ''}): {self.key} = {self.value:.4g}{band}, "
-                f"{self.factor:.3g}x the case's {self.nominal:.4g}; residual rms {self.rms_residual_m * 1e3:.3f} mm "
-                f"(gauge sigma {self.sigma_m * 1e3:.3g} mm)")
+        return (
+            f"wear rate from {n} inspection{'s' if n != 1 else ''} ({self.readings} readings at "
+            f"{', '.join(f'{h:,.0f}' for h in self.campaigns_hours)} h; {self.method}"
+            f"{', prior ' + self.prior if self.prior else ''}): {self.key} = {self.value:.4g}{band}, "
+            f"{self.factor:.3g}x the case's {self.nominal:.4g}; residual rms {self.rms_residual_m * 1e3:.3f} mm "
+            f"(gauge sigma {self.sigma_m * 1e3:.3g} mm)"
+        )
 
 
 def rate_key(case: Case) -> str:
@@ -157,7 +171,7 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
         g_best, sd = 0.0, math.inf
     else:
         i = int(np.clip(np.nanargmin(np.where(np.isfinite(j), j, np.inf)), 1, grid.size - 2))
-        g3, j3 = grid[i - 1:i + 2], j[i - 1:i + 2]
+        g3, j3 = grid[i - 1 : i + 2], j[i - 1 : i + 2]
         den = j3[0] - 2 * j3[1] + j3[2]
         g_best = float(g3[1] + 0.5 * (g3[1] - g3[0]) * (j3[0] - j3[2]) / den) if den > 0 else float(g3[1])
         g_best = float(np.clip(g_best, grid[0], grid[-1]))
@@ -170,12 +184,19 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
     rad = np.concatenate([i.radius_m for i in data.items])
     hrs = np.concatenate([np.full(i.radius_m.size, i.operating_hours) for i in data.items])
     w = int(np.argmax(np.abs(res)))
-    return RateFit(key=key, nominal=nominal, factor=math.exp(g_best), sd_log=sd,
-                   method="maximum a posteriori" if prior is not None else "weighted least squares",
-                   prior=prior.describe() if prior is not None else None, readings=int(res.size),
-                   campaigns_hours=tuple(i.operating_hours for i in data.items), sigma_m=sigma,
-                   rms_residual_m=float(np.sqrt(np.mean(res * res))),
-                   worst_residual=(float(res[w]), float(rad[w]), float(hrs[w])))
+    return RateFit(
+        key=key,
+        nominal=nominal,
+        factor=math.exp(g_best),
+        sd_log=sd,
+        method="maximum a posteriori" if prior is not None else "weighted least squares",
+        prior=prior.describe() if prior is not None else None,
+        readings=int(res.size),
+        campaigns_hours=tuple(i.operating_hours for i in data.items),
+        sigma_m=sigma,
+        rms_residual_m=float(np.sqrt(np.mean(res * res))),
+        worst_residual=(float(res[w]), float(rad[w]), float(hrs[w])),
+    )
 
 
 #: the prior's spread beyond which a fitted rate is warned, without ``inspection.max_rate_factor``:
@@ -204,25 +225,33 @@ def fit_warnings(fit: RateFit, max_factor: float, source: str = "inspection.max_
     """Readings that disagree with the model (issue 26 item 3): an implied rate beyond
     ``max_factor`` (``inspection.max_rate_factor``) either way, a misfit beyond the gauge scatter."""
     out = []
-    head = (f"the readings imply a wear rate {fit.factor:.3g}x the model's ({fit.key} {fit.value:.3g} against the "
-            f"case's {fit.nominal:.3g}; more than {max_factor:.3g}x, {source}, ")
+    head = (
+        f"the readings imply a wear rate {fit.factor:.3g}x the model's ({fit.key} {fit.value:.3g} against the "
+        f"case's {fit.nominal:.3g}; more than {max_factor:.3g}x, {source}, "
+    )
     last = fit.campaigns_hours[-1]
     if fit.factor > max_factor:
-        out.append(head + "faster): likely causes: operating_hours counted from a later start than new (since a "
-                   "repair or the last inspection?), readings of another flight, or thickness in the wrong unit; "
-                   "else the case's rate is far too low. The prediction uses the fitted rate")
+        out.append(
+            head + "faster): likely causes: operating_hours counted from a later start than new (since a "
+            "repair or the last inspection?), readings of another flight, or thickness in the wrong unit; "
+            "else the case's rate is far too low. The prediction uses the fitted rate"
+        )
     elif fit.factor < 1 / max_factor:
-        out.append(head + f"slower): likely causes: operating_hours written in seconds or minutes ({last:g} s = "
-                   f"{last / SECONDS_PER_HOUR:,.1f} h), hours far beyond the flight's life, or readings of a newer "
-                   "flight; else the case's rate is far too high. The prediction uses the fitted rate")
+        out.append(
+            head + f"slower): likely causes: operating_hours written in seconds or minutes ({last:g} s = "
+            f"{last / SECONDS_PER_HOUR:,.1f} h), hours far beyond the flight's life, or readings of a newer "
+            "flight; else the case's rate is far too high. The prediction uses the fitted rate"
+        )
     if fit.rms_residual_m > RESIDUAL_WARN_SIGMAS * fit.sigma_m:
         e, r, h = fit.worst_residual
-        out.append(f"the readings scatter about the model at the fitted rate by {fit.rms_residual_m * 1e3:.3f} mm rms "
-                   f"({fit.rms_residual_m / fit.sigma_m:.1f} gauge sigmas, inspection.gauge_sigma_m = "
-                   f"{fit.sigma_m:g}; largest {e * 1e3:+.3f} mm at radius {r * 1e3:.1f} mm after {h:,.0f} h): the "
-                   "measured profile's shape is not the model's (local damage, a repair, another flight, or a "
-                   "gauge sigma too small); the life is the model's at the fitted rate and may be optimistic "
-                   "where the flight is thinner than the model")
+        out.append(
+            f"the readings scatter about the model at the fitted rate by {fit.rms_residual_m * 1e3:.3f} mm rms "
+            f"({fit.rms_residual_m / fit.sigma_m:.1f} gauge sigmas, inspection.gauge_sigma_m = "
+            f"{fit.sigma_m:g}; largest {e * 1e3:+.3f} mm at radius {r * 1e3:.1f} mm after {h:,.0f} h): the "
+            "measured profile's shape is not the model's (local damage, a repair, another flight, or a "
+            "gauge sigma too small); the life is the model's at the fitted rate and may be optimistic "
+            "where the flight is thinner than the model"
+        )
     return out
 
 
@@ -232,8 +261,13 @@ def restart_inspection(case: Case, fit: RateFit, last: Inspection) -> tuple[Case
     r = adapters.radial_grid(c)
     wm, st = adapters.wear_setup(c, r)
     t = thickness_at(wm, st, np.array(last.operating_hours * SECONDS_PER_HOUR))
-    return c, Inspection(radius_m=r, thickness_m=np.asarray(t, dtype=float), operating_hours=last.operating_hours,
-                         source=f"the model at the fitted rate ({last.source})", date=last.date)
+    return c, Inspection(
+        radius_m=r,
+        thickness_m=np.asarray(t, dtype=float),
+        operating_hours=last.operating_hours,
+        source=f"the model at the fitted rate ({last.source})",
+        date=last.date,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -260,8 +294,13 @@ def inspection_restart(case: Case, path: str | Path) -> Restart:
     prior = next((u for u in uncertain_keys(case) if u.key == key), None)
     fit = fit_rate(case, data, prior)
     fitted, insp = restart_inspection(case.deterministic(), fit, items[-1])
-    return Restart(case=fitted, inspection=insp, fit=fit, items=items,
-                   warnings=tuple(fit_warnings(fit, *rate_factor_limit(case, prior))))
+    return Restart(
+        case=fitted,
+        inspection=insp,
+        fit=fit,
+        items=items,
+        warnings=tuple(fit_warnings(fit, *rate_factor_limit(case, prior))),
+    )
 
 
 def inspection_digest(inspection: Inspection) -> str:
@@ -271,9 +310,20 @@ def inspection_digest(inspection: Inspection) -> str:
     return h.hexdigest()[:12]
 
 
-def remaining_life(case: Case, post: Posterior, data: Inspections, n: int, *, seed: int = 0,
-                   by_hours: Sequence[float] = (), out_dir: str | Path, backend: Backend = Backend("serial"),
-                   resume: bool = False, progress: bool = False, runner=None) -> dict[str, Any]:
+def remaining_life(
+    case: Case,
+    post: Posterior,
+    data: Inspections,
+    n: int,
+    *,
+    seed: int = 0,
+    by_hours: Sequence[float] = (),
+    out_dir: str | Path,
+    backend: Backend = Backend("serial"),
+    resume: bool = False,
+    progress: bool = False,
+    runner=None,
+) -> dict[str, Any]:
     """The remaining-life distribution after the latest inspection, over ``n`` posterior draws:
     each draw's life from new under the model (module doc) minus the latest inspection's hours
     (0 for a draw whose life ends before it). ``by_hours``: total operating hours (the
@@ -292,8 +342,11 @@ def remaining_life(case: Case, post: Posterior, data: Inspections, n: int, *, se
     rem = np.array([np.inf if r.get("remaining_hours") is None else r["remaining_hours"] for r in rows[:n]])
     ok = np.array([r.get("status") == "ok" for r in rows[:n]])
     rem = np.sort(rem[ok])
-    st["remaining"] = {f"P{round(100 * p)}": _finite(np.quantile(rem, p, method="inverted_cdf"))
-                       for p in (0.05, 0.5, 0.95)} if rem.size else {}
+    st["remaining"] = (
+        {f"P{round(100 * p)}": _finite(np.quantile(rem, p, method="inverted_cdf")) for p in (0.05, 0.5, 0.95)}
+        if rem.size
+        else {}
+    )
     st["remaining_sorted_hours"] = [_finite(v) for v in rem]
     st["cost"] = {"lives_run": out["run"], "groups": out["groups"], "seconds": out["seconds"]}
     return st
