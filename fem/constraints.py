@@ -77,10 +77,13 @@ def transformation(
     ``slaves[i]`` follows ``masters[i]`` rotated by ``rotation``. A pair in which either
     DOF is clamped is clamped on both sides.
     """
+    none = np.zeros(0, dtype=np.int64)  # no periodic pairs
+    masters = none if masters is None else masters
+    slaves = none if slaves is None else slaves
     clamped_mask = np.zeros(n_scalar, dtype=bool)
     clamped_mask[clamped] = True
     slave_mask = np.zeros(n_scalar, dtype=bool)
-    if slaves is not None and slaves.size:
+    if slaves.size:
         both = clamped_mask[masters] | clamped_mask[slaves]
         clamped_mask[masters[both]] = True
         clamped_mask[slaves[both]] = True
@@ -99,7 +102,7 @@ def transformation(
     rows = [(3 * indep[:, None] + comp).ravel()]
     cols = [(3 * col[indep][:, None] + comp).ravel()]
     vals = [np.ones(3 * indep.size)]
-    if slaves is not None and slaves.size:
+    if slaves.size:
         r = rotation if rotation is not None else np.eye(3)
         ii, jj = np.meshgrid(comp, comp, indexing="ij")
         rows.append((3 * slaves[:, None, None] + ii).ravel())

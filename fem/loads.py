@@ -161,7 +161,7 @@ def patch_weight(x: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry) ->
 def patch_facets(x: np.ndarray, patch: PatchLoad, geometry: HelicoidGeometry) -> np.ndarray:
     """Which facets (quadrature points x (3, nf, nq)) the patch loads: a point with w > 0 (bool (nf,)).
     The others' traction is exactly zero, so a load of the patch alone needs only these."""
-    return (patch_weight(x, patch, geometry) > 0.0).any(axis=1)
+    return np.any(patch_weight(x, patch, geometry) > 0.0, axis=1)
 
 
 def patch_traction(
@@ -179,8 +179,8 @@ def patch_traction(
     return (patch.torque_nm / m) * unit
 
 
-def facet_load(fbasis, loads: Loads, geometry: HelicoidGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """Consistent nodal forces of the carrying-face traction: (element dofs (nf, 3 nb), values)."""
+def facet_load(fbasis, loads: Loads, geometry: HelicoidGeometry) -> np.ndarray:
+    """Consistent nodal forces (nf, 3 nb) of the carrying-face traction, per facet."""
     x = np.asarray(fbasis.global_coordinates())
     n = np.asarray(fbasis.normals)
     tr = face_traction_vectors(x, n, loads, geometry)  # (3, nf, nq)
@@ -206,8 +206,10 @@ def edge_traction(
 
 def edge_load(fbasis, loads: Loads, extent_rad: float, geometry: HelicoidGeometry) -> np.ndarray:
     """Consistent nodal forces (nf, 3 nb) of ``loads.edge_line_load_n_per_m`` on the outer face."""
+    line_load = loads.edge_line_load_n_per_m
+    assert line_load is not None, "edge_load of loads without an edge line load"
     x = np.asarray(fbasis.global_coordinates())
-    tr = edge_traction(x, fbasis.dx, loads.edge_line_load_n_per_m, extent_rad, geometry)
+    tr = edge_traction(x, fbasis.dx, line_load, extent_rad, geometry)
     return _consistent(fbasis, loads.load_factor * tr)
 
 
