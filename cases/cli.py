@@ -28,8 +28,8 @@ COMMANDS: dict[str, str] = {
 
 def _available(only: str | None = None) -> dict[str, object]:
     """The command modules: just ``only``'s when it names one (a run imports nothing of the
-    others: measured, the sweep command's imports, sqlite3 and multiprocessing among them,
-    were 0.03 s of every ``flightlife life``), else all of them (for --help)."""
+    others: the sweep command's sqlite3 and multiprocessing stay out of ``flightlife life``), else
+    all of them (for --help)."""
     names = [only] if only in COMMANDS else list(COMMANDS)
     mods = {}
     for name in names:

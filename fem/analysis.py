@@ -376,9 +376,7 @@ def carrying_values(mesh, spec: ElementSpec, loads: Loads, geometry: HelicoidGeo
     facet, or with a contact patch alone (no traction, no uniform pressure) only the facets with a
     quadrature point inside the patch (``fem.loads.patch_facets``), the others' traction being exactly
     zero; picked on the quadrature points of the face's cached reference (its forward map only).
-    The load vector is the whole face's to round-off (tests/test_fem_patch.py). Measured on the jam
-    scene's open turn (docs/benchmarks.md 2026-12-19): 6 of the 320 carrying facets, the whole
-    ``load_vector`` 1.2 against 3.2 ms (the selection itself 0.3 ms)."""
+    The load vector is the whole face's to round-off (tests/test_fem_patch.py)."""
     ref = facet_reference(mesh, spec.make(), mesh.boundaries["carrying"], spec.intorder)
     if loads.patch is not None and loads.traction is None and loads.uniform_pressure_pa is None:
         ref = subset(ref, patch_facets(facet_points(mesh, ref), loads.patch, geometry))

@@ -30,13 +30,8 @@ def scalar_gradients(basis, elements: np.ndarray | None = None) -> np.ndarray:
 
 
 #: Elements per pass of :func:`element_blocks`: its work array (the 9 component products, 29 kB per
-#: HexS2 element) stays in one core's cache. Measured on the 39.8k-DOF turn (2,400 HexS2 elements,
-#: docs/benchmarks.md 2026-12-16): 16-256 elements per pass all took 0.11-0.13 s for the whole stiffness,
-#: where one pass over 4,096 elements of the former kernel (60 x 60 element matrices, then two index
-#: permutations of them) took 0.33-0.45 s. The in-place kernel in one call over the jam scene's 640-element
-#: open turn (docs/benchmarks.md 2026-12-19, 40 interleaved rounds): chunks of 16, 32, 64, 128, 256
-#: elements 0.82, 0.73, 0.71, 0.75, 0.83 of the former kernel's time (``fem.blocks.stiffness`` calls
-#: it on passes of 64, one chunk each).
+#: HexS2 element) stays in one core's cache; 64 was the fastest chunk measured (docs/benchmarks.md,
+#: "Measurements behind the code"). ``fem.blocks.stiffness`` calls it on passes of 64, one chunk each.
 CACHE_CHUNK = 64
 
 
@@ -54,12 +49,7 @@ def element_blocks(grads: np.ndarray, dx: np.ndarray, lam, mu, out: np.ndarray |
     T_ji = T_ij^T): K_ii = (lam + mu) T_ii + mu (T_00 + T_11 + T_22), K_ij = lam T_ij + mu T_ij^T,
     K_ji = K_ij^T, each computed in place in a component-major (3, 3, c, nb, nb) work array, which one
     transposition, (9, c nb^2) to (c nb^2, 9), moves into ``out``: :data:`CACHE_CHUNK` elements at a
-    time. The same operations on the same numbers as the former kernel (the blocks equal it to the bit),
-    which made each component pair in a fresh temporary, wrote it into a (c, 3, 3, nb, nb) work array and
-    moved that with one 5-d strided copy, after copying the gradients into a (3, c, nb, nq) array.
-    Measured on the jam scene's 640-element open turn (docs/benchmarks.md 2026-12-19, interleaved in one
-    process, 40 rounds): 14.2 against 18.2 ms (0.78), each in the passes ``fem.blocks.stiffness`` calls it
-    on (64 elements, formerly 32); the whole stiffness 0.81 of its time on one thread, 0.82 on two.
+    time (no temporary per component pair, no copy of the gradients).
     """
     nb, dim, nel, _ = grads.shape
     nb2 = nb * nb

@@ -1,11 +1,9 @@
 """The sparsity pattern and the constraint map of the global matrix, built on 3 x 3 node blocks.
 
-Measured (docs/benchmarks.md, 2026-12-16): building the topology was 40-47 % of a cold
-full-turn solve, and most of it was sorting and searching the scalar (vector-DOF) index
-pairs of every element matrix: (3 nb)^2 per element, 8.6M for the 39.6k-DOF turn. Every
-node carries 3 displacement components coupled in full 3 x 3 blocks, so the pattern is
-the node pattern with each entry a block: nb^2 pairs per element (9x fewer) are sorted,
-and the element matrices are added block entry by block entry. The clamp and the periodic constraint act on nodes too
+Every node carries 3 displacement components coupled in full 3 x 3 blocks, so the pattern is
+the node pattern with each entry a block: nb^2 index pairs per element are sorted, 9x fewer
+than the (3 nb)^2 scalar (vector-DOF) pairs of an element matrix, and the element matrices are
+added block entry by block entry. The clamp and the periodic constraint act on nodes too
 (a clamped node loses its block row and column; a slave node's block is rotated onto its
 master): ``K_r = T^T K T`` becomes a gather of K's blocks, the rotation of the few blocks
 on the end face, and a scatter into the reduced block pattern, all index maps fixed per
@@ -28,11 +26,9 @@ from . import threads
 from .assembly import element_blocks
 
 #: Elements whose node blocks :func:`stiffness` computes and scatters in one pass (their blocks,
-#: 29 kB per HexS2 element, stay in cache between the two; until 2026-12-19 the blocks of 2,048
-#: elements were held at once and then scattered, 59 MB: docs/benchmarks.md 2026-12-16). 64 since ``fem.assembly.element_blocks``
-#: holds one work array per pass: measured on the jam scene's 640-element open turn
-#: (docs/benchmarks.md 2026-12-19), the stiffness in passes of 16, 32, 64, 128 elements took 1.16,
-#: 0.88, 0.75, 0.78 of the former kernel's in passes of 32 on two threads (0.92, 0.81, 0.79, 0.86 on one).
+#: 29 kB per HexS2 element, stay in cache between the two; ``fem.assembly.element_blocks`` holds one
+#: work array per pass). 64 was the fastest pass measured (docs/benchmarks.md, "Measurements behind
+#: the code").
 SCATTER_PASS = 64
 
 
@@ -56,9 +52,8 @@ def node_pattern(rows: np.ndarray, cols: np.ndarray, n: int) -> tuple[NodePatter
     """The node CSR of the pairs (rows, cols) and the position of each pair in it.
 
     Pairs already in strictly increasing order (the blocks K keeps of an open model, renumbered
-    by a monotone node map) are their own pattern: no sort (the reduction of the cold 137.6k-DOF
-    open turn, 2.3M kept blocks: 0.20 s -> 0.11-0.13 s, measured in fresh processes). Others are
-    sorted by :func:`sorted_unique`."""
+    by a monotone node map) are their own pattern: no sort. Others are sorted by
+    :func:`sorted_unique`."""
     key = rows.astype(np.int64) * n + cols
     if key.size and bool(np.all(key[1:] > key[:-1])):
         uniq, pos = key, np.arange(key.size)
@@ -73,8 +68,7 @@ def node_pattern(rows: np.ndarray, cols: np.ndarray, n: int) -> tuple[NodePatter
 def sorted_unique(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.unique(key, return_inverse=True)`` by a stable argsort (numpy's timsort, which merges
     the sorted runs the keys come in: :func:`element_pattern`'s one run per element) instead of
-    np.unique's quicksort. Measured on the jam scene's open turn (640 HexS2 elements, 256k pairs,
-    docs/benchmarks.md 2026-12-18): 0.0065 s against np.unique's 0.011 s for the element pattern."""
+    np.unique's quicksort (docs/benchmarks.md, "Measurements behind the code")."""
     order = np.argsort(key, kind="stable")
     ks = key[order]
     new = np.empty(ks.size, dtype=bool)
@@ -121,9 +115,9 @@ def add_blocks(
 ) -> np.ndarray:
     """out[t] += the sum of ``blocks`` (m, 3, 3) with ``target`` t, shape (nnz, 3, 3) (``out`` None: a new
     zero array): one product of a 0/1 scatter matrix (nnz x m, one entry per column, built from
-    ``target`` as it is, no sort) with the blocks as rows of 9 (scipy's compiled CSC kernel; measured
-    against 9 bincounts, one per block entry, on the 39.8k-DOF turn: 0.03-0.06 s against 0.03 s warm,
-    but one output array instead of nine, which is what a cold process pays for in page faults).
+    ``target`` as it is, no sort) with the blocks as rows of 9 (scipy's compiled CSC kernel: one output
+    array, where 9 bincounts, one per block entry, would make nine, each paid in page faults by a cold
+    process).
     ``columns`` (m + 1,): the scatter matrix's column pointers when some blocks land nowhere (an empty
     column: the block is never read) and ``target`` lists the landing blocks only.
 
@@ -238,11 +232,8 @@ class UpperScatter:
     Of an element's nb^2 node blocks those of two kept nodes with the row node's reduced number at
     most the column node's land in the triangle (each off-diagonal pair of nodes once: K_e is
     symmetric, so its other block is the transpose of a block K already holds); the rest are never
-    read (empty columns of the scatter matrix, :func:`add_blocks`). One index map per topology,
-    instead of the whole K, its gather by :meth:`Reduction.reduce` and the mask of
-    :func:`upper_blocks`. Measured on the jam scene's 640-element open turn (169.7k blocks of K,
-    78.6k of the triangle, 126k of the 256k element blocks land; docs/benchmarks.md 2026-12-18):
-    the scatter 4.0 ms against 5.2 ms for the whole K, and no gather (3.1 ms) or mask (3.0 ms).
+    read (empty columns of the scatter matrix, :func:`add_blocks`). One index map per topology: no
+    whole K, no gather by :meth:`Reduction.reduce`, no mask of :func:`upper_blocks`.
     """
 
     upper: NodePattern  # the upper block triangle of K_r (int32 indices)

@@ -1,8 +1,6 @@
 """Cell quadrature data of a morphed mesh: only the geometry is recomputed.
 
-Measured (docs/benchmarks.md, 2026-12-16): of one 12.6 ms ``fem.solve`` on the life loop's
-330-DOF sector, 4.7 ms were two stock ``skfem.CellBasis`` set-ups. skfem recomputes on every
-new mesh the reference basis values and gradients (``Element.lbasis``, one Python call per
+A stock ``skfem.CellBasis`` recomputes on every new mesh the reference basis values and gradients (``Element.lbasis``, one Python call per
 basis function and quadrature set), the Jacobian entry by entry (``MappingIsoparametric.J``,
 a Python loop over the geometric nodes for each of the 9 entries), then ``detDF`` and
 ``invDF`` from it, and the DOF numbering. On the morphed meshes of the life loop only the
@@ -135,9 +133,7 @@ def jacobians(p: np.ndarray, t: np.ndarray, geo_dn: np.ndarray) -> tuple[np.ndar
 
     J_ij = sum_k x_i(k) dN_k/dX_j at the same reference points in every element
     (``geo_dn`` (nv, 3, nq)): one matrix product, the vertex coordinates (3 nel x nv) times the
-    gradients (nv x 3 nq). Measured on the jam scene's 640 HexS2 elements at 27 points: 0.23 ms
-    against 1.4 ms for the ``einsum`` of the same sum, and the cofactors after it 0.47 against
-    0.72 ms (docs/benchmarks.md 2026-12-18). See :func:`gathered_jacobians`.
+    gradients (nv x 3 nq); det J and J^-1 by the cofactors. See :func:`gathered_jacobians`.
     """
     nv, dim, nq = geo_dn.shape
     x = p[:, t].transpose(0, 2, 1).reshape(-1, nv)  # (3 nel, nv)
@@ -226,10 +222,8 @@ class Numbering:
     The part of a basis that ``fem.analysis.topology`` needs (``N``, ``element_dofs``,
     ``doflocs``, ``get_dofs(facets)``, :meth:`facet_dofs`): skfem's own ``Dofs`` object, and the
     DOF locations by the mesh's geometric map at the element's reference DOF points (as
-    :meth:`CellValues.doflocs`). Measured: a stock CellBasis for this, even at one quadrature
-    point, was 7 ms of every cold topology (its mapping evaluations); this is a fraction of
-    it (docs/benchmarks.md, "cold start"). Equal to the CellBasis' numbering, locations to
-    round-off (tests/test_fem_cells.py).
+    :meth:`CellValues.doflocs`), without a stock CellBasis' mapping evaluations. Equal to the
+    CellBasis' numbering, locations to round-off (tests/test_fem_cells.py).
     """
 
     def __init__(self, mesh, elem):
@@ -252,9 +246,8 @@ class Numbering:
         facet's parent element (``mesh.f2t``, its local facet by ``mesh.t2f``) and the parent's
         local DOFs on that facet (:func:`local_facet_dofs`). skfem's ``get_facet_dofs`` builds the
         facet-to-edge map of the whole mesh first (``Mesh.f2e``, a ``np.unique`` over every
-        facet's edges): measured on the jam scene's cold open turn (shaft and outer edge, docs/benchmarks.md
-        2026-12-18) 0.007 s against 0.0022 s here, with the mesh's facets and their parents, which
-        the facet integrals build anyway."""
+        facet's edges); this uses the mesh's facets and their parents, which the facet integrals
+        build anyway."""
         f = np.asarray(facets, dtype=np.int64)
         parent = self.mesh.f2t[0, f]
         local = np.argmax(self.mesh.t2f[:, parent] == f, axis=0)  # (nf,) the facet's place in its parent

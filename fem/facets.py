@@ -1,8 +1,6 @@
 """Facet integrals on morphed meshes, without repeating skfem's FacetBasis set-up.
 
-Measured (docs/benchmarks.md, "life loop"): on the 2-degree sector of the life loop, the
-two stock ``FacetBasis`` constructions of one ``fem.solve`` (carrying-face load, shaft
-facet areas) took about half of the whole solve. Almost all of it is
+A stock ``FacetBasis`` construction spends almost all of its time in
 ``MappingIsoparametric.invF``: Newton iterations that locate every facet quadrature point
 in its parent element, twice per construction. Those reference coordinates depend on the
 topology only: the parent element's map restricted to one of its faces is that face's own
@@ -94,10 +92,9 @@ def facet_reference(mesh, elem, facets, intorder: int) -> FacetReference:
 
 def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetReference:
     # What a stock FacetBasis(mesh, elem, facets=f, intorder=intorder) holds, without its two
-    # Newton passes (MappingIsoparametric.invF) that locate the facet points in the parents:
-    # measured, they were 0.045 s of the default life's 0.135 s cold compute (two topologies,
-    # two facet sets each; docs/benchmarks.md, "cold start"). The points come exactly from the
-    # vertex correspondence instead (_exact_reference_points); tests/test_fem_cells.py checks
+    # Newton passes (MappingIsoparametric.invF) that locate the facet points in the parents.
+    # The points come exactly from the vertex correspondence instead
+    # (_exact_reference_points); tests/test_fem_cells.py checks
     # every field against the stock FacetBasis.
     find = np.asarray(f, dtype=np.int64)
     if find.ndim != 1 or (find.size and (find.min() < 0 or find.max() >= mesh.facets.shape[1])):
@@ -112,8 +109,7 @@ def _build_facet_reference(mesh, elem, f: np.ndarray, intorder: int) -> FacetRef
     y, area, (first, back) = _exact_reference_points(mesh, find, tind, x_ref)
     # facets that sit on their parents alike share their points Y: the bases are evaluated at one
     # facet of each kind and copied to the others, the same numbers (skfem's lbasis is a Python
-    # call per basis function; measured on the jam scene's open turn, docs/benchmarks.md
-    # 2026-12-18: 320 carrying facets of 9 kinds 0.0066 -> 0.0027 s, 80 shaft facets 0.0037 -> 0.0020 s)
+    # call per basis function)
     ys = y[:, first]
     vel = mesh.elem()
     gn, gdn = zip(*(vel.lbasis(ys, k) for k in range(mesh.t.shape[0])))
@@ -186,8 +182,7 @@ def subset(ref: FacetReference, keep: np.ndarray) -> FacetReference:
 def facet_points(mesh, ref: FacetReference) -> np.ndarray:
     """The facets' quadrature points (dim, nf, nq) on ``mesh``'s current geometry: the parent's forward
     map only (no Jacobian), as in :func:`geometry_values` (to round-off), by one batched product per
-    facet, (dim x nv) times (nv x nq): measured on the jam scene's 320 carrying facets 0.11 against
-    0.26 ms for the einsum (docs/benchmarks.md 2026-12-19)."""
+    facet, (dim x nv) times (nv x nq)."""
     x = np.matmul(mesh.p[:, ref.nodes].transpose(2, 0, 1), ref.geo_n.transpose(1, 0, 2))  # (nf, dim, nq)
     return x.transpose(1, 0, 2)
 
@@ -214,8 +209,7 @@ def facet_areas(mesh, facets, intorder: int = 2) -> np.ndarray:
     parents' maps restricted to the faces (module docstring): a triangle's exactly, a bilinear
     quadrilateral's as sum_q w_q |dx/ds x dx/dt| by the facet rule of degree ``intorder``, the same
     points and weights as ``facet_values(mesh, ElementHex1(), facets, intorder).dx.sum(axis=1)``, whose
-    Nanson measure it equals to round-off (tests/test_fem_loads.py) without the parents' Jacobians.
-    Measured on the jam scene's 80 shaft facets (docs/benchmarks.md 2026-12-19): 0.14 against 0.29 ms."""
+    Nanson measure it equals to round-off (tests/test_fem_loads.py) without the parents' Jacobians."""
     x = mesh.p[:, mesh.facets[:, np.asarray(facets)]]  # (dim, nvf, nf)
     if x.shape[1] == 3:
         return 0.5 * np.linalg.norm(np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0], axis=0), axis=0)

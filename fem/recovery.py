@@ -11,9 +11,7 @@ from skfem import ElementHex1, ElementTetP1, MeshHex
 def displacement_gradient(grads: np.ndarray, u_local: np.ndarray) -> np.ndarray:
     """grad u at quadrature points (nel, nq, 3, 3) from scalar gradients (nel, nq, nb, 3)
     and element displacements (nel, nb, 3): H_ij = sum_a u_ai dphi_a/dx_j, one batched product
-    per element, u_e^T (3 x nb) times the gradients (nb x nq 3) (:func:`flat_gradients`). Measured on
-    the jam scene's 80 shaft elements: 0.40 ms against 1.7 ms for the same sum as an ``einsum``
-    (docs/benchmarks.md 2026-12-18)."""
+    per element, u_e^T (3 x nb) times the gradients (nb x nq 3) (:func:`flat_gradients`)."""
     nel, nq, _, dim = grads.shape
     h = np.matmul(u_local.transpose(0, 2, 1), flat_gradients(grads))  # (nel, 3, nq 3): [e, i, (q, j)]
     return h.reshape(nel, -1, nq, dim).transpose(0, 2, 1, 3)

@@ -152,8 +152,7 @@ def _linearise(
     elem = spec.make()
     num = dofs(mesh, elem)  # the topology's numbering (element_dofs, N), cached
     cells = el.ravel()
-    # the line's points on its elements only (the reference data cached per topology; measured on the jam
-    # scene's 640-element turn, 2 elements: 3.2 ms a linearised_at on every element, docs/benchmarks.md 2026-12-18)
+    # the line's points on its elements only (the reference data cached per topology)
     ref = cell_reference(mesh, elem, (pts, _WZ), num.element_dofs, num.N)
     x = np.einsum("ike,kq->ieq", mesh.p[:, mesh.t[:, cells]], ref.geo_n)  # (3, n_l n_c, nq)
     grads = physical_gradients(mesh.p, mesh.t[:, cells], ref)[0].transpose(2, 3, 0, 1)

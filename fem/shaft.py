@@ -103,9 +103,7 @@ def component_element_forces(g: np.ndarray, dx: np.ndarray, u_local: np.ndarray,
 def shaft_gradients(basis, elements: np.ndarray) -> np.ndarray:
     """The scalar gradients of ``elements`` by component (nel, nb, 3 nq), [e, a, (j, q)]
     (:func:`component_element_forces`): from a ``fem.cells.CellValues``' (nb, 3, nel, nq) one gather of
-    runs of nq values (a stock basis: ``assembly.scalar_gradients`` first). Measured on the jam scene's
-    80 shaft elements (docs/benchmarks.md 2026-12-19): 0.15 against 0.55 ms for ``scalar_gradients``'
-    copy and the (nb x nq 3) layout ``fem.recovery.flat_gradients`` copied from it."""
+    runs of nq values (a stock basis: ``assembly.scalar_gradients`` first)."""
     g = getattr(basis, "grads", None)
     if g is None:
         return _by_component(assembly.scalar_gradients(basis, elements))
@@ -116,8 +114,7 @@ def shaft_gradients(basis, elements: np.ndarray) -> np.ndarray:
 def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
     """Locations (dim, m) of the local DOFs ``local`` of ``elements`` (m,): the geometric map at the
     element's reference DOF points (``fem.cells.CellValues.doflocs`` for those DOFs only, to round-off;
-    a stock basis: its ``doflocs``). Measured on the jam turn (docs/benchmarks.md 2026-12-19): the shaft
-    elements' 640 shaft DOF rows 0.16-0.23 against 0.47-0.64 ms for every DOF's location first."""
+    a stock basis: its ``doflocs``): no location of any other DOF is computed."""
     ref = getattr(basis, "ref", None)
     if ref is None or not hasattr(basis, "p"):
         return basis.doflocs[:, basis.element_dofs[local, elements]]
@@ -128,8 +125,7 @@ def dof_points(basis, elements: np.ndarray, local: np.ndarray) -> np.ndarray:
 def applied_moment(basis, topo: Topology, f: np.ndarray) -> np.ndarray:
     """The moment of the load vector about the origin, sum_d x_d x f_d (3,), over the loaded DOFs only
     (a contact patch loads a few dozen of the turn's 3,584), each located in one of its elements
-    (``Topology.dof_owner``, :func:`dof_points`). Measured on the jam turn (docs/benchmarks.md
-    2026-12-19): 0.14-0.20 against 0.61-0.87 ms for the cross product over every DOF with its location."""
+    (``Topology.dof_owner``, :func:`dof_points`)."""
     f3 = f.reshape(-1, 3)
     d = np.unique(np.flatnonzero(f) // 3)
     x = dof_points(basis, topo.dof_owner[0, d], topo.dof_owner[1, d])

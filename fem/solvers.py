@@ -23,11 +23,9 @@ from .blocks import upper_blocks, upper_triangle
 from .cache import array_key
 from .errors import FemError, out_of_range
 
-#: Memory of a direct solve per unknown, measured (``bench/bench_ccx.py``, docs/benchmarks.md
-#: 2026-12-16): the peak resident memory of a cold ``fem.solve`` (one-thread PARDISO, open HexS2
-#: turns) above the process after imports and meshing was 11-12 kB per DOF from 10k to 40k DOFs
-#: and at most 15.5 kB at 137.6k (the former figure, 35 kB from stack-notes' 6-9 GB at 0.27M
-#: with other code, refused solves that fitted). Rounded up to 16 kB at :data:`MEASURED_DOFS`.
+#: Memory of a direct solve per unknown: the peak resident memory of a cold ``fem.solve``
+#: (one-thread PARDISO, open HexS2 turns) above the process after imports and meshing, measured up
+#: to :data:`MEASURED_DOFS` (``bench/bench_ccx.py``; docs/benchmarks.md, cold full turns) and rounded up.
 BYTES_PER_DOF = 16e3
 MEASURED_DOFS = 137_640
 SOLVERS = ("auto", "pardiso", "cholmod", "scipy")
@@ -49,10 +47,9 @@ def available() -> list[str]:
     return list(_installed())
 
 
-#: Below this many unknowns "auto" takes scipy's SuperLU. Measured side by side on helical
-#: sectors (``bench/bench_solvers.py``, docs/benchmarks.md "solver crossover"): SuperLU took
-#: 0.63x PARDISO's time at 330 DOFs and 0.73x at 1,320; PARDISO won from 3,300 DOFs on
-#: (2.8-4.3x). The life loop's 2-degree sector has 330.
+#: Below this many unknowns "auto" takes scipy's SuperLU, faster than PARDISO there
+#: (``bench/bench_solvers.py``; docs/benchmarks.md, direct solvers). The life loop's 2-degree
+#: sector has 330.
 SMALL_DOFS = 2000
 
 
@@ -146,8 +143,7 @@ def residual(k: sp.spmatrix, u: np.ndarray, f: np.ndarray, upper: bool = False) 
 def _norm(x: np.ndarray) -> float:
     """The 2-norm of a vector as a plain sum of squares, not BLAS: above 10,000 entries OpenBLAS's
     dot wakes its second thread, which then competes for the 2 cores with PARDISO's MKL threads
-    (measured: 1.4 ms a norm of the jam scene's 10,752 DOFs, one warm jam solve 0.092 s against
-    0.068 s with OpenBLAS on one thread; docs/benchmarks.md 2026-12-16). No overflow: |x|^2 of
+    (docs/benchmarks.md, "Measurements behind the code"). No overflow: |x|^2 of
     forces in newtons is far below the float range."""
     return math.sqrt(float(np.sum(x * x)))
 
@@ -228,12 +224,9 @@ def _pardiso_blocks(lib, ku: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     kept for the next solve of the same pattern (:class:`KeptAnalysis`). pypardiso's ``solve``
     takes CSR or CSC only, hence these calls.
 
-    Measured on the reduced 39.8k-DOF open turn (one thread, docs/benchmarks.md 2026-12-16):
-    0.39-0.41 s against 0.68-0.70 s for the same matrix's scalar upper triangle in CSR
-    (pypardiso's input): the fill-reducing ordering and the symbolic factorisation work on the
-    13.3k-node graph instead of the 39.8k-DOF one (METIS 0.07 s instead of 0.17 s, the symbolic
-    phase 0.01 s instead of 0.1 s), with the same nnz(L) (14.4M); no iterative refinement steps
-    (two in the CSR default); and no scalar CSR copy or triangle of K is built."""
+    On the block input the fill-reducing ordering and the symbolic factorisation work on the node
+    graph (a third of the DOFs), with the same nnz(L) as the scalar CSR triangle, no iterative
+    refinement steps, and no scalar CSR copy or triangle of K is built."""
     nbr = ku.shape[0] // 3
     data = np.ascontiguousarray(ku.data)  # zero-based: row-major blocks, scipy's own layout
     ia = np.ascontiguousarray(ku.indptr, dtype=np.int32)
@@ -264,16 +257,12 @@ def _block_iparm(ordering: int = BLOCK_IPARM[2]) -> np.ndarray:
 #: factorisation, phase 11) is kept for the next solve of the same pattern, which then runs the
 #: numerical factorisation and solve only (phase 23) and releases the factor (phase 0). The
 #: repeated solves are morphed meshes of one topology: the life loop's jam scene (10,752 DOFs),
-#: 0.89x of PARDISO's time per solve at one MKL thread, 0.86x at two (interleaved on a loaded
-#: machine; 0.055 -> 0.022 s at a quieter minute; docs/benchmarks.md 2026-12-16), the result equal
-#: to 1e-15. Above it every solve keeps nothing (memory bounded).
+#: the result equal to a fresh analysis' to 1e-15. Above it every solve keeps nothing (memory bounded).
 KEEP_ANALYSIS_DOFS = 20_000
-#: PARDISO's fill-reducing ordering (iparm 2) of a kept analysis: 0 = minimum degree. Measured on the
-#: jam scene's 10,752-DOF open turn (3,584 block nodes, a strip; docs/benchmarks.md 2026-12-16, "The
-#: jam scene's life: ..."): nnz(L) 277.5k against METIS's 367.5k, 24 against 44 MFLOP, analysis
-#: 0.006 against 0.02-0.06 s, factorisation 0.026 against 0.041 s at one MKL thread (0.026 / 0.021 at
-#: two); the jam life 0.89x (four interleaved rounds). Above 20k DOFs METIS stays (i13turn measured
-#: minimum degree 1.7x slower at 137.6k DOFs; docs/benchmarks.md, cold full turns).
+#: PARDISO's fill-reducing ordering (iparm 2) of a kept analysis: 0 = minimum degree, which gives
+#: the jam scene's strip-like 10,752-DOF open turn a smaller factor than METIS; above
+#: :data:`KEEP_ANALYSIS_DOFS` METIS stays (minimum degree is slower on full turns; docs/benchmarks.md,
+#: "Measurements behind the code").
 KEPT_ORDERING = 0
 
 
@@ -359,11 +348,9 @@ _NON_TRANSPOSE, _SYMMETRIC, _UPPER, _NON_UNIT, _ZERO_BASED, _ROW_MAJOR = 10, 21,
 def upper_matvec(ku: sp.spmatrix, x: np.ndarray) -> np.ndarray:
     """K x of a symmetric K from its upper block triangle ``ku`` (``fem.blocks.UpperScatter``; diagonal
     blocks whole). With MKL (pypardiso's libmkl_rt): its sparse BLAS on the 3 x 3 block triangle as a
-    symmetric matrix (``mkl_sparse_d_mv``), no copy, on one MKL thread. Measured on the jam scene's
-    reduced 10,752-DOF K_r (78.6k blocks of 153.6k; docs/benchmarks.md 2026-12-18): 0.53 ms against
-    1.1 ms for scipy's BSR product with the whole K_r and 2.7 ms for U x + U^T x - D x in scipy; on
-    MKL's two threads 0.39 ms on a quiet machine but 8-14 ms while another process held a core.
-    Without MKL, or for another matrix, K x by :func:`symmetric_from_upper`."""
+    symmetric matrix (``mkl_sparse_d_mv``), no copy, on one MKL thread (two threads lose badly when
+    another process holds a core). Without MKL, or for another matrix, K x by
+    :func:`symmetric_from_upper`."""
     x = np.ascontiguousarray(x, dtype=float)
     if not (_blocked(ku) and "pardiso" in available()):
         return symmetric_from_upper(ku) @ x

@@ -1,10 +1,10 @@
 """Index maps kept on disk between processes: the topology of an open model (``fem.analysis``).
 
-A fresh process that solves the jam scene's open turn (10,752 DOFs) spent 38-45 ms building its
-topology: skfem's DOF numbering, the element node-pair pattern (a sort of 256k pairs), the
-clamp's reduction and the upper-triangle scatter (docs/benchmarks.md 2026-12-19). All of it is a
-function of the connectivity, the boundaries and the code that builds it, so it is written once
-to a file and read back (a few ms) by every later process, as a compiler keeps its object files.
+An open model's topology (skfem's DOF numbering, the element node-pair pattern, the clamp's
+reduction and the upper-triangle scatter) is a function of the connectivity, the boundaries and
+the code that builds it, so it is written once to a file and read back by every later process,
+as a compiler keeps its object files: building it is tens of ms on the jam scene's open turn,
+reading it under 1 ms (docs/benchmarks.md, the jam scene).
 
 **Where.** ``FLIGHTLIFE_CACHE_DIR``, else ``$XDG_CACHE_HOME/flightlife``, else
 ``~/.cache/flightlife``; ``FLIGHTLIFE_CACHE_DIR=off`` turns the store off.
@@ -12,8 +12,7 @@ to a file and read back (a few ms) by every later process, as a compiler keeps i
 **How much.** At most :data:`DEFAULT_MAX_MB` MB (``FLIGHTLIFE_CACHE_MAX_MB`` sets another cap) and
 :data:`MAX_FILES` files: after every write the least recently used files (the oldest modification
 time; a read touches its file) go until both hold, and a value larger than the whole cap is not
-stored at all (issue 24: the store once grew to 650 MB, one file of 227 MB, over a series of
-probes). ``flightlife cache`` prints the store's place and size, ``flightlife cache --clear``
+stored at all. ``flightlife cache`` prints the store's place and size, ``flightlife cache --clear``
 empties it (:func:`usage`, :func:`clear`).
 
 **When a file is used.** Its name is the SHA-256 of everything the value depends on: the
@@ -161,8 +160,7 @@ def load(kind: str, parts: tuple) -> dict[str, np.ndarray] | None:
 #: The file layout: MAGIC, the header's length (8 bytes, little-endian), the header (JSON: each
 #: array's name, dtype, shape and offset), then every array's bytes at a 64-byte aligned offset.
 #: The file is mapped (copy-on-write) and the arrays are views of the map: only the pages a solve
-#: reads are loaded (numpy's npz: a zip member and a copy per array, 13-18 ms for the jam turn's
-#: 8.7 MB; one read of it into a buffer 6.7 ms; docs/benchmarks.md 2026-12-19).
+#: reads are loaded (numpy's npz would read a zip member and copy each array).
 MAGIC = b"FLSTORE1"
 ALIGN = 64
 

@@ -2,8 +2,7 @@
 
 numpy's batched matrix products and ufunc loops, and scipy's compiled sparse products, release
 the GIL, so the elements of one assembly split into contiguous ranges run on several cores
-through threads, without copies. PARDISO (``fem.solvers``) already runs on MKL's threads; our own
-part of a jam solve (the element blocks, their scatter) ran on one core, the other idle.
+through threads, without copies. PARDISO (``fem.solvers``) runs on MKL's own threads.
 
 How many threads (:func:`count`): ``OMP_NUM_THREADS`` where it is set (the sweep's workers and the
 benchmarks' one-thread runs set it to 1: one process per core, no oversubscription), else the
@@ -23,7 +22,7 @@ from typing import TypeVar
 
 T = TypeVar("T")
 
-#: At most this many threads (measured on 2 cores only; docs/benchmarks.md 2026-12-19).
+#: At most this many threads (a second thread was measured on 2 cores only: docs/benchmarks.md).
 MAX_THREADS = 8
 #: The fewest elements one thread is handed: below 2 x this, one range on the caller's thread.
 MIN_ELEMENTS = 128

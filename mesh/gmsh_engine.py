@@ -114,8 +114,7 @@ def gmsh_topology(geom: FlightGeometry, spec: BuildSpec, radii: np.ndarray, heig
     extent and the twist's sense, not on the radii, pitch or thickness (the caller sets every
     position from the indices), so it is kept by those and a new geometry on the same grid
     (a sweep's next design, a life distribution's next sample, a worn flight's regeneration at
-    the same radial count) reuses it. Measured: a Gmsh build was 5 ms of the about 90 ms of a
-    sample's life (2-3 builds each; docs/benchmarks.md, "cold start"). tests/test_mesh_gmsh.py
+    the same radial count) reuses it without a Gmsh run. tests/test_mesh_gmsh.py
     checks that a kept topology equals a fresh Gmsh build of another geometry exactly.
     """
     c = geom.lead_per_rad_m

@@ -1,4 +1,4 @@
-"""The steady bulk in equilibrium: one ring, its flight pressure from the axial balance (issue 22).
+"""The steady bulk in equilibrium: one ring, its flight pressure from the axial balance.
 
 NOT in the paper. The paper's pressure (Eq. 9, errata) and the ring's rotation of
 ``wear.traction`` come from two different force balances, so the bulk they describe is

@@ -1,4 +1,4 @@
-"""How far a bulk model is from equilibrium: the axial force and moment balances per turn (issue 22).
+"""How far a bulk model is from equilibrium: the axial force and moment balances per turn.
 
 A check, not a model: it takes the traction of any ``Kinematics`` (``wear.traction``) and the
 bulk's own motion, and sums the forces on the bulk in one pitch of a steady screw

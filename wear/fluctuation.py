@@ -61,13 +61,11 @@ _SERIES_TERMS, _EXPANSION_TERMS = 45, 25
 def ive(n: int, y) -> np.ndarray:
     """exp(-y) I_n(y) for n = 0 or 1 and y >= 0: the exponentially scaled modified Bessel function.
 
-    Written here instead of importing ``scipy.special.ive``: measured, importing
-    scipy.special was 0.045 s of the 0.8 s default ``flightlife life`` (6 %), the largest
-    import outside the floor ``numpy, scipy.sparse, skfem`` (issue 13's start-up target;
-    docs/benchmarks.md, "cold start"). Equal to scipy's to 5e-14 relative from y = 1e-200 to
-    1e6 (tested; about 1e-15 except at tiny y, where y/2 here is the exact limit). Its cost
-    per call is about scipy's: 0.05 ms against 0.04 ms at the wear model's 81 radii, 0.012 s
-    against 0.06 s at 100k points (one run, side by side).
+    Written here instead of importing ``scipy.special.ive``: scipy.special's import was the
+    largest of a default ``flightlife life`` outside the floor ``numpy, scipy.sparse, skfem``
+    (docs/benchmarks.md, "Measurements behind the code"). Equal to scipy's to 5e-14 relative
+    from y = 1e-200 to 1e6 (tested; about 1e-15 except at tiny y, where y/2 here is the exact
+    limit), at about scipy's cost per call.
 
     - y <= 25: I_n(y) = sum_k (y/2)^(2k+n) / (k! (k+n)!) (Abramowitz and Stegun 9.6.10),
       all terms positive, so no cancellation; times exp(-y).

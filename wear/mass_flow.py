@@ -19,8 +19,7 @@ so that ``m_dot = rho 2 pi int k v_z r dr / H`` (the bulk in one pitch is
 ``phi pi (r_a^2 - r_i^2) H``, Eqs. 11-14's volume constancy). Where the bulk
 co-rotates with the flight it does not rise: a slow screw has m_dot = 0.
 :func:`upper_bound_kg_per_s` is the same with v_z = n H / 60 (a bulk that does not
-rotate at all). Moved here from ``cases.sweep.throughput`` (issue 22: bulk physics
-lives in ``wear``); that module re-exports the case-level wrappers.
+rotate at all). ``cases.sweep.throughput`` evaluates it for a case.
 """
 
 from __future__ import annotations

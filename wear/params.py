@@ -287,7 +287,7 @@ class Kinematics:
       ring model's torque balance uses the mean Coulomb friction
       (``wear.fluctuation``; no hard lifting threshold in the wear rate).
     - ``pressure``: ``"eq9"``, the flight pressure of Eq. 9 (errata reading) beside the
-      ring's own torque balance (as before issue 22; the bulk is not in equilibrium,
+      ring's own torque balance (the bulk is not in equilibrium,
       ``wear.equilibrium`` says by how much); ``"balance"`` (ring, local helix angle only),
       one steady bulk whose axial force and moment balances both close
       (``wear.bulk_balance``: pressure from the axial balance, casing friction along the

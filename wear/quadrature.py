@@ -29,8 +29,8 @@ def pole_breaks(a: float, b: float, pole: float, panels: int = 8) -> list[float]
     """Breaks a + d 4^k (k = 0, 1, ...) inside (a, b) grading the panels towards ``a`` when an
     integrand has a pole at ``pole`` = a - d just outside, closer than one panel's width
     (b - a) / ``panels``: Gauss-Legendre on a panel converges slowly in the distance to a pole
-    relative to its width (10 points lost 1e-6 of a torque at d = 0.04 r_i, issue 22's property
-    test); on panels as wide as their distance to the pole it is exact to round-off again.
+    relative to its width (10 points lose 1e-6 of a torque at d = 0.04 r_i); on panels as wide
+    as their distance to the pole it is exact to round-off again.
     None where the pole is farther (the integrands of a default case keep their nodes)."""
     d = a - pole
     if not 0.0 < d < (b - a) / panels:

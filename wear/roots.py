@@ -1,7 +1,7 @@
 """A bracketed root finder in plain Python: regula falsi (Illinois) with inverse quadratic steps.
 
-Written here rather than imported: ``scipy.optimize`` costs 0.15-0.24 s of every start that
-imports it (measured, issue 13's start-up budget), and its uses on the default paths (the
+Written here rather than imported: importing ``scipy.optimize`` is a large part of a start
+(docs/benchmarks.md, "Measurements behind the code"), and its uses on the default paths (the
 ring model's bulk speed, the life loop's structural trips) are roots in a known bracket,
 where every evaluation may be a structural solve. The method, from three textbook parts:
 

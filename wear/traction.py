@@ -172,9 +172,8 @@ def ring_bulk_omega(
 ) -> tuple[float, float, bool]:
     """(surface omega, bulk omega, lifting?) of the ring model at one operating point.
 
-    A pure function of frozen values, so it is remembered (the last 64 operating points):
-    measured, a default life solved the same root six times, 0.02 s of its 0.13 s
-    (docs/benchmarks.md, "cold start")."""
+    A pure function of frozen values, so it is remembered (the last 64 operating points): a
+    life asks for the same root several times."""
     try:
         return _ring_bulk_omega_cached(flight, bulk, op, kin, g)
     except TypeError:  # an unhashable argument (not one of wear.params' frozen dataclasses)

@@ -9,11 +9,8 @@ blocks are freed, at most 32 MB on 64-bit) from a fresh ``mmap`` and gives the t
 back to the system above its trim threshold; numpy then pays one page fault per 4 kB page the
 first time it writes a new array. A life with the jam scene allocates and frees arrays of
 10-20 MB at every solve of its 10,752-DOF open turn (the element blocks, the scattered blocks,
-the reduced and upper block matrices, PARDISO's input), so most of that memory was fresh each
-time: in a fresh process the block scatter product (scipy's ``csc_matvecs``) took 0.17 s of the
-life against 0.04 s once the allocator had settled in a second life in the same process
-(profiled, docs/benchmarks.md 2026-12-16, "The jam scene's life: minimum degree, the allocator
-and one OpenBLAS thread").
+the reduced and upper block matrices, PARDISO's input), which would otherwise be fresh memory
+at every solve (docs/benchmarks.md, "Measurements behind the code").
 
 :func:`keep_freed_memory` fixes both thresholds (``mallopt``, as the environment variables
 ``MALLOC_MMAP_THRESHOLD_`` / ``MALLOC_TRIM_THRESHOLD_`` would): requests up to
@@ -23,12 +20,10 @@ it (the jam life's peak is about 200 MB). Elsewhere than glibc (no ``mallopt``) 
 
 **BLAS threads.** numpy's OpenBLAS and MKL (PARDISO, ``fem.solvers``) each keep a pool of two
 threads on this 2-core machine, and a pool's threads spin a while after their work: right after a
-PARDISO factorisation numpy's small BLAS calls (the residual's norms: 1.4 ms each for a 10,752-entry
-vector) waited for a core. With OpenBLAS on one thread one jam solve took 0.068 s against 0.092 s
-(medians of 10 warm solves, one process each; MKL left at its default; interleaved in one process,
-12 rounds: 0.093 against 0.108 s). numpy's BLAS work in this project is small (vector norms,
-batched 20 x 27 products). Not done for every command: threadpoolctl's import is 15-25 ms of a
-start without the bytecode cache, and the default life runs no PARDISO solve.
+PARDISO factorisation numpy's small BLAS calls would wait for a core, so with the jam scene numpy's
+OpenBLAS runs one thread (MKL left at its default). numpy's BLAS work in this project is small
+(vector norms, batched 20 x 27 products). Not done for every command: threadpoolctl's import is a
+cost of its own, and the default life runs no PARDISO solve.
 :data:`OPENBLAS_THREADS` is set where the user has not set ``OPENBLAS_NUM_THREADS``: in the
 environment (for a library loaded later, e.g. scipy's own OpenBLAS) and, through ``threadpoolctl``,
 in every OpenBLAS already loaded.
@@ -49,7 +44,7 @@ MMAP_THRESHOLD_BYTES = 32 * 2**20
 #: Freed memory kept at the heap's top before any is returned (assumption: a bound on what a process
 #: holds beyond its need; 2.5x the jam life's peak of about 200 MB).
 TRIM_THRESHOLD_BYTES = 512 * 2**20
-#: numpy's (and scipy's) OpenBLAS threads in a command's process (module docstring: measured).
+#: numpy's (and scipy's) OpenBLAS threads in a command's process (module docstring).
 OPENBLAS_THREADS = 1
 
 

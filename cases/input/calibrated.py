@@ -1,4 +1,4 @@
-"""The Archard coefficient K that belongs to each kinematics preset (issue 22, item 4).
+"""The Archard coefficient K that belongs to each kinematics preset.
 
 K is not a material constant the paper's model and ours share: it is calibrated with the model
 it is used with. A case that does not set ``wear.coefficient`` gets the K of its

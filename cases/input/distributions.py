@@ -68,7 +68,7 @@ class Uncertain:
     def mass_bounds(self) -> tuple[float, float]:
         """The untruncated CDF at the truncation range [lo, hi]. In ``math`` (the closed forms
         scipy.stats evaluates, ndtr = erfc(-z / sqrt 2) / 2): every case load validates these,
-        and importing scipy.stats costs 0.3-0.5 s of every command (issue 13)."""
+        and importing scipy.stats would be a large part of every command's start."""
         return self._cdf(self.lo), self._cdf(self.hi)
 
     def _cdf(self, x: float) -> float:

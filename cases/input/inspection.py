@@ -20,7 +20,7 @@ Refused, with the rule in the message, is only what cannot be a reading:
 - a thickness below 0 or above the new flight's there plus 2 % plus 4
   ``inspection.gauge_sigma_m`` (a value 1,000 times too large: millimetres);
 - hours below 0 or beyond the case's horizon ``life.max_hours`` (hours that fit the
-  horizon once divided by 3,600 are named as seconds) (issue 26);
+  horizon once divided by 3,600 are named as seconds);
 - a later inspection thicker than an earlier one beyond the gauge scatter, 4 sqrt(2)
   ``inspection.gauge_sigma_m``, where the earlier one was read (a flight does not grow);
 - one inspection with two dates, or dates that go back while the hours go forward.

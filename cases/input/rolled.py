@@ -13,8 +13,8 @@ so the sheet thickness, normal to the face, has
     t(r_a) / t(r_i) = l(r_i) / l(r_a)            (flight.thickness_basis = "normal")
 
 (0.303 for the LX-200: r_i = 20 mm, r_a = 100 mm, H = 150 mm). Read axially, t_ax = t / cos(alpha) =
-t l / (2 pi r), the ratio is r_i / r_a (``"axial"``). This is the stated law behind issue 22's
-item 5; a manufacturer's measured edge thickness (``flight.edge_thickness_m``) overrides it.
+t l / (2 pi r), the ratio is r_i / r_a (``"axial"``). A manufacturer's measured edge thickness
+(``flight.edge_thickness_m``) overrides it.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""One self-contained HTML report per run (issue 23 item 4): ``report.html`` in the output folder.
+"""One self-contained HTML report per run: ``report.html`` in the output folder.
 
 The answer in one sentence at the top (the plan's: replace-by date and hour at the risk, the next
 inspection), then the inputs and their sources, the governing criterion and the margins over time,

@@ -1,4 +1,4 @@
-"""The thickness trend a plant reads (issue 23 items 4-5): ``trend.png``.
+"""The thickness trend a plant reads: ``trend.png``.
 
 Operating hours since new on x; the sheet thickness on y. The thick line is the model's thickness
 at the radius that decides the life (where the thickness is nearest its limit at the governing

@@ -1,7 +1,6 @@
 """What a structural model will cost before it is built: DOFs, memory and time of one solve.
 
-Issue 26, item 4: ``jam.radial_elements = 200``, inside its range, ran silently for over five
-minutes at about 2 GB. Every finite-element model of ``life`` and ``stress`` (the operating
+Every finite-element model of ``life`` and ``stress`` (the operating
 scene's sector, turn or turns, and the jam scene's open turn) is sized here from its mesh keys
 alone, before any mesh exists (``cases.scenes.models.model_estimate``, ``cases.scenes.jam_model.jam_estimate``), and
 checked against the case's budget (:func:`check`):
@@ -22,8 +21,8 @@ against ``fem.solve``'s ``dofs``: equal for the jam scene at 8, 16, 32 radial el
 operating models (tests/test_budget.py).
 
 **Memory and time** of one solve, fitted as power laws of the DOFs to cold solves in a fresh
-process (``bench/bench_budget.py``; peak RSS, PARDISO, topology store off; 2-core shared VM,
-2026-12-23; docs/benchmarks.md): see :data:`MEMORY_FIT` (:data:`SUPERLU_MEMORY_FIT` where the
+process (``bench/bench_budget.py``; peak RSS, PARDISO, topology store off; docs/benchmarks.md,
+a model's memory and time): see :data:`MEMORY_FIT` (:data:`SUPERLU_MEMORY_FIT` where the
 case's solver is SuperLU) and :data:`SECONDS_FIT`. The estimate is a planning figure, stated as
 such: a loaded machine takes longer, SuperLU too.
 """

@@ -20,10 +20,9 @@ deflection) change only because the flight gets thinner. The bound used here:
   the reference's largest stress over the NEW region: every solve keeps its peak as a function
   of the region's edge (``fem.analysis.peak_by_offset``, per load case), and the edge of a later
   state is at least the reference's times the smallest thinning ratio inside the reference's
-  edge (the mesh's root thickness is a thickness of the flight there; :func:`bounds`). Found on the granular
-  kinematics (issue 14; docs: issue-13b note), where the root thins: between two steps the peak
-  stepped from r = 46.8 mm to the next quadrature row at 43.8 mm inside the grown region,
-  399.6 -> 462.3 kPa, past the plain rho^-2 bound (454.6 kPa) of the old peak.
+  edge (the mesh's root thickness is a thickness of the flight there; :func:`bounds`). It matters
+  on the granular kinematics, where the root thins: between two steps the peak can step to the
+  next quadrature row inside the grown region, past the plain rho^-2 bound of the old peak.
 - **monotone in time**: wear only removes material, so within a step every radius only
   thins and ``rho`` at the step's end bounds every state inside the step.
 
@@ -91,11 +90,9 @@ JAM_EXPONENTS = {"patch_stress_pa": 2.0, "weld_stress_pa": 2.0}
 ROOT_BAND = 2.0
 #: Power of the thinning ratio over the flight between the root and the patch (the lump's load path)
 #: in the jam weld's bound: that flight only redistributes the load among the weld stations
-#: (assumption, NOT in the paper; measured over every pair of solved states of the full loops on
-#: lx200, both kinematics, the weld stress grew at most as this ratio^-0.33 beyond the root's ratio^-2;
-#: 0.5 keeps a margin over that. Was 1.0: 0.5 saves one jam solve of the lx200 life per kinematics
-#: (granular 11 -> 10, paper 16 -> 15) and one or two on the hardfaced, duty and gabler variants, all
-#: trips unchanged and no bound violated on any of them (issue 13, i13jam2, 2026-12-16).
+#: (assumption, NOT in the paper; over every pair of solved states of the full loops on lx200, both
+#: kinematics, the weld stress grew at most as this ratio^-0.33 beyond the root's ratio^-2, which a
+#: test re-checks with 0.5: 0.5 keeps a margin over that).
 REDISTRIBUTION_EXPONENT = 0.5
 #: Power of the patch's narrowing w_ref / w in the bound of the stress under it (assumption, NOT in
 #: the paper: the same force on a narrower band, a bending moment per unit width ~ 1 / w).

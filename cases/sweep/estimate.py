@@ -2,40 +2,36 @@
 
 The count is the product of the parts' sizes (grid list lengths, ``[[design]]`` entries,
 ``lhs.samples``), known from the file alone, so a sweep above ``--max-designs`` is refused
-before a single design is built (an LHS of 1e8 samples once used 18 GB and was killed).
+before a single design is built.
 
-The figures are measured, 2026-12-16, 2-core shared x86_64 VM, Python 3.11.7:
+The figures are measured on the project's 2-core VM (docs/benchmarks.md, the 1,000-design sweep
+and a model's memory and time):
 
-- :data:`SECONDS_PER_DESIGN`: one ``cases.life:run_design`` in one worker, 0.1 s: the whole
-  1,000-design ``bench/sweep_design_check_1000.toml`` on 2 workers took 48.0-51.2 s on the idle
-  machine, 87-92 s of CPU, worker start-up, planning and store included (docs/benchmarks.md,
-  "A 1,000-design sweep on an idle machine"; before issue 13's screening it was 0.7 s). A
-  machine loaded by other jobs takes several times longer.
+- :data:`SECONDS_PER_DESIGN`: one ``cases.life:run_design`` in one worker, 0.1 s, worker
+  start-up, planning and store included, from the 1,000-design
+  ``bench/sweep_design_check_1000.toml`` on 2 workers of an idle machine. A machine loaded by
+  other jobs takes several times longer.
 - :data:`PLAN_SECONDS_PER_DESIGN`: validating a design and its throughput estimate in the
-  driver, 14 ms (1,000-design grid, this issue's measurement).
+  driver, 14 ms (1,000-design grid).
 - :data:`BYTES_PER_DESIGN`: the driver's memory per design (validated case, planned store
   row, task), 45 kB (``tracemalloc`` over a 1,000-design grid: 5.6 kB loading, 39 kB
   planning).
 
-Every scene a design enables is counted (issue 26, item 4: with the jam scene on, the estimate
-said 3 s for 24-40 s real), per design, from its case (:func:`design_seconds`):
+Every scene a design enables is counted, per design, from its case (:func:`design_seconds`):
 
 - :data:`JAM_SECONDS_PER_DESIGN`: the jam scene adds 0.85 s of worker time to one design at its
-  default mesh (10,752 DOFs), measured 2026-12-23 on the shared 2-core VM: the 96-design
-  ``cases/sweep_design_check.toml`` on 2 workers took 123.4 s with ``jam.enabled = true`` against
-  80.4 s without (0.90 s a design), ``cases/sweep_edem_table6.toml`` (10 designs) 6.3 s against
-  1.8 s (0.85 s of CPU a design); README's "0.8-0.9 s against 0.1 s" for one life agrees. A finer
-  jam mesh scales it by the solve-time law of ``cases.scenes.budget`` (DOFs^1.07).
+  default mesh (10,752 DOFs): the 96-design ``cases/sweep_design_check.toml`` on 2 workers with
+  ``jam.enabled = true`` against without. A finer jam mesh scales it by the solve-time law of
+  ``cases.scenes.budget`` (DOFs^1.07).
 - a finer operating mesh than the default sector adds :data:`LIFE_SOLVES` x the extra time of one
   solve (``cases.scenes.budget``'s fit: the default life solves the operating scene 5 times).
 
 A design check (``[requirements]``, ``cases.input.requirements``) costs more than its life
-(:func:`requirement_seconds`; the 96-design ``cases/sweep_design_check.toml`` took 105-117 s
-against the 6 s its lives alone were estimated at):
+(:func:`requirement_seconds`):
 
 - :data:`JAM_MARGIN_SECONDS`: ``jam_margin`` builds the jam turn and solves it once on the new
-  flight, 0.16-0.27 s against 0.14-0.18 s for the default life in the same process (measured
-  2026-12-23 on the shared 2-core VM, three rounds), scaled by the jam mesh like the scene;
+  flight, about 0.2 s, a little more than the default life (docs/benchmarks.md, a design check's
+  cost), scaled by the jam mesh like the scene;
 - ``life_hours_min`` at a quantile over prior keys that are not pure rate keys
   (``cases.uncertainty.quantile.sampled_keys``: a hardfaced design's H_v, the fill ...) runs
   ``life_samples`` more lives of the design.

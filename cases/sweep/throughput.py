@@ -1,8 +1,8 @@
 """Throughput estimate of a vertical screw conveyor for the Pareto view: the case-level wrappers.
 
 The physics (m_dot = rho phi pi (r_a^2 - r_i^2) v_z, v_z the bulk-weighted mean axial
-speed of the wear model's kinematics) lives in :mod:`wear.mass_flow` (issue 22); this
-module evaluates it for a :class:`cases.Case` and keeps the old names. With a duty
+speed of the wear model's kinematics) lives in :mod:`wear.mass_flow`; this
+module evaluates it for a :class:`cases.Case`. With a duty
 schedule, Q is the time-weighted mean over the duty points. The estimate ranks designs;
 it is not a rated capacity.
 """

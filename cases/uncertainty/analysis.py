@@ -6,7 +6,7 @@ geometry of A and costs nothing. The Sobol' part uses ``n_sobol`` points (defaul
 largest power of 2 <= N / (2 + g), g the number of geometry keys), so it costs less than
 the distribution itself. Below ``statistics.MIN_SOBOL_POINTS`` points its lives are not run,
 and indices whose intervals say nothing are not reported: ``Distribution.sensitivity_skipped``
-says why and how many samples would do (issue 26).
+says why and how many samples would do.
 """
 
 from __future__ import annotations

@@ -14,10 +14,10 @@ and the Sobol' indices of the life.
 - Sobol' indices: ``scipy.stats.sobol_indices`` (Saltelli 2010 first order, Jansen total)
   on the Saltelli matrices of ``sampling.Design``, the lives capped at the horizon; 95 %
   confidence intervals by the BCa bootstrap of the same estimators (999 resamples) drawn from
-  ``seed`` (``--seed``), so a rerun is bit-identical (issue 24: scipy's
-  ``SobolResult.bootstrap`` draws from numpy's global state, a different interval every run).
-- When the indices mean nothing (issue 26: ``--samples 2`` printed a first-order index of 1.23
-  as a result), they are skipped with the reason (:func:`skip_reason`), two stated rules:
+  ``seed`` (``--seed``), so a rerun is bit-identical (scipy's ``SobolResult.bootstrap`` draws
+  from numpy's global state, a different interval every run).
+- When the indices mean nothing (a handful of samples can give a first-order index above 1),
+  they are skipped with the reason (:func:`skip_reason`), two stated rules:
   fewer than :data:`MIN_SOBOL_POINTS` points, or a 95 % interval wider than
   :data:`MAX_INDEX_INTERVAL`.
 """
