@@ -20,7 +20,7 @@ Main entry points
 from .archard import AverageRates, average_rates, axial_thinning_rate, depth_rate, wear_intensity
 from .fill import clip_radii, eq17_printed, fill_case, fill_case_q, fill_height, fill_parameter
 from .fluctuation import fluctuation_speed, mean_friction_fraction, mean_slip_speed
-from .hardness import hrc_to_hv, hrc_to_pa, hv_to_pa, parse_hardness
+from .hardness import hrc_to_hv, hrc_to_pa, hv_to_pa
 from .kinematics import (
     critical_omega,
     critical_radius,
@@ -105,7 +105,6 @@ __all__ = [
     "hv_to_pa",
     "limit_speed",
     "mass_flow_kg_per_s",
-    "parse_hardness",
     "rad_per_s_to_rpm",
     "ring_bulk_omega",
     "ring_critical_rpm",

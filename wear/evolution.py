@@ -47,7 +47,6 @@ from .kinematics import face_normal_z
 from .params import G, InputError, WearCase
 
 HARDFACING, BASE, GONE = 0, 1, 2
-LAYER_NAMES = ("hardfacing", "base", "gone")
 _SNAP = 1e-12  # relative tolerance for landing on an event
 
 

@@ -91,18 +91,3 @@ def hv_to_pa(hv: float) -> float:
 def hrc_to_pa(hrc: float) -> float:
     """Rockwell C -> Vickers hardness in Pa. ``hrc_to_pa(20)`` = 2.334e9."""
     return hv_to_pa(hrc_to_hv(hrc))
-
-
-def parse_hardness(text: str | float) -> float:
-    """``"HRC20"`` / ``"HV238"`` / a number in Pa -> Pa."""
-    if isinstance(text, (int, float)) and not isinstance(text, bool):
-        return float(text)
-    s = str(text).strip().upper().replace(" ", "")
-    try:
-        if s.startswith("HRC"):
-            return hrc_to_pa(float(s[3:]))
-        if s.startswith("HV"):
-            return hv_to_pa(float(s[2:]))
-        return float(s)
-    except ValueError:
-        raise InputError(f"hardness = {text!r}: allowed HRC<n>, HV<n> or a number in Pa") from None

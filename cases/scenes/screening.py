@@ -97,12 +97,8 @@ REDISTRIBUTION_EXPONENT = 0.5
 #: Power of the patch's narrowing w_ref / w in the bound of the stress under it (assumption, NOT in
 #: the paper: the same force on a narrower band, a bending moment per unit width ~ 1 / w).
 NARROWING_EXPONENT = 1.0
-#: Criteria that depend on the wear state alone (their trips need no structural solve).
-GEOMETRIC = ("thickness", "edge_recession")
 #: Snapshot fields of one structural evaluation (all bounded alike between solves).
 VALUES = ("tip_deflection_m", "weld_stress_pa", "max_von_mises_pa", "peak_away_from_weld_pa")
-#: Snapshot fields the peak's bound reads (:func:`bounds`; from ``cases.scenes.models.Structure``).
-REFERENCE = ("away_offset_m", "peak_by_offset")
 #: Relative slack on the peak's region edge (a quadrature point on the edge counts as inside).
 OFFSET_SLACK = 1e-6
 #: Why a structural evaluation ran (LifePrediction.solves).
@@ -148,7 +144,7 @@ def peak_beyond(stairs, offset_m: float) -> float:
 def bounds(ref: dict, t_m: np.ndarray, floor_m: float, radius_m: np.ndarray) -> dict:
     """Upper bounds of every structural value (:data:`VALUES`) at the profile ``t_m`` (on
     ``radius_m``, from the shaft) from the solved reference ``ref`` (a snapshot's fields: its
-    values, ``thickness_m`` and :data:`REFERENCE`). The peak away from the weld is bounded over
+    values, ``thickness_m``, ``away_offset_m`` and ``peak_by_offset``). The peak away from the weld is bounded over
     the region of the thinner root (module docstring), each other value by :func:`demand_bound`."""
     t_ref = np.asarray(ref["thickness_m"])
     rho = thinning_ratio(t_ref, t_m, floor_m)
