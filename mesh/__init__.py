@@ -6,7 +6,7 @@ how worn material is removed, tags, morph limits).
 
 from .build import build_flight
 from .errors import MeshError
-from .export import to_meshio, write_mesh
+from .export import to_meshio, vtk_cells, write_mesh
 from .flightmesh import BOUNDARIES, FlightMesh
 from .geometry import (
     THICKNESS_BASES,
@@ -50,5 +50,6 @@ __all__ = [
     "morph",
     "profile_volume_m3",
     "to_meshio",
+    "vtk_cells",
     "write_mesh",
 ]

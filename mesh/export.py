@@ -19,6 +19,14 @@ _VTK_HEX = [
 ]
 
 
+def vtk_cells(fm: FlightMesh) -> tuple[str, np.ndarray]:
+    """The mesh's cells as VTK orders their nodes: ("hexahedron" or "tetra", connectivity (n_elements, 8 or 4))."""
+    t = fm.mesh.t
+    if t.shape[0] == 8:
+        return "hexahedron", np.ascontiguousarray(t[_VTK_HEX].T)
+    return "tetra", np.ascontiguousarray(t.T)
+
+
 def to_meshio(fm: FlightMesh, point_data: dict | None = None, cell_data: dict | None = None):
     """A ``meshio.Mesh``: one cell block, the subdomain as integer cell data ``subdomain``
     (0 base, 1 hardfacing), and the given data (arrays of length n_nodes / n_elements)."""
@@ -26,10 +34,7 @@ def to_meshio(fm: FlightMesh, point_data: dict | None = None, cell_data: dict | 
 
     m = fm.mesh
     n_nodes, n_el = m.p.shape[1], m.t.shape[1]
-    if m.t.shape[0] == 8:
-        cells = [("hexahedron", np.ascontiguousarray(m.t[_VTK_HEX].T))]
-    else:
-        cells = [("tetra", np.ascontiguousarray(m.t.T))]
+    cells = [vtk_cells(fm)]
     sub = np.zeros(n_el, dtype=np.int32)
     if "hardfacing" in m.subdomains:
         sub[m.subdomains["hardfacing"]] = 1

@@ -65,7 +65,6 @@ FORMAT_DEBT: dict[str, int] = {
     "module cases/life/plan.py": 419,
     "module cases/life/step.py": 432,
     "module cases/report/html.py": 471,
-    "module cases/report/life.py": 431,
     "module cases/report/study.py": 509,
     "module cases/scenes/selection.py": 403,
     "module fem/analysis.py": 511,

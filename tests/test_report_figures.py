@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import pytest
 
 from cases.life import predict_life
@@ -22,18 +21,26 @@ def pred():
 
 @pytest.fixture
 def kept(monkeypatch):
-    """The figures the plot functions close, kept open for inspection."""
+    """The figures the plot functions save (``cases.plotting.figure``: no pyplot), kept for inspection."""
+    import matplotlib.figure
+
     figs = []
-    monkeypatch.setattr(plt, "close", lambda fig=None: figs.append(fig))
-    yield figs
-    for f in figs:
-        plt.figure(f.number) if f is not None else None
-    plt.close("all")
+    save = matplotlib.figure.Figure.savefig
+
+    def keep(self, *a, **k):
+        figs.append(self)
+        return save(self, *a, **k)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", keep)
+    return figs
 
 
 def _inside(fig, ax, artists):
-    fig.canvas.draw()
-    r = fig.canvas.get_renderer()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    r = canvas.get_renderer()
     box = ax.get_window_extent(r)
     for a in artists:
         e = a.get_window_extent(r)

@@ -42,20 +42,36 @@ def test_no_vtk_x_server_warning_headless(life_run):
 
 @pytest.mark.slow
 def test_summary_history_vtu_and_pvd_agree(life_run):
-    out, _ = life_run
+    out, proc = life_run
     summary = json.loads((out / "summary.json").read_text())
     rows = list(csv.DictReader(open(out / "history.csv")))
+    assert summary["steps"] == len(rows)
+    # issue 24 item 4: the outputs run the solves the life needs, no more (the README's "5 solves")
+    quiet = subprocess.run([sys.executable, "-m", "cases.cli", "life", LX200, "--no-output", "--json"],
+                           capture_output=True, text=True, cwd=ROOT, timeout=600)
+    alone = json.loads(quiet.stdout)
+    assert summary["structural_solves"] == alone["structural_solves"] and summary["life_hours"] == alone["life_hours"]
+    assert summary["scene_solves"] == alone["scene_solves"]  # before issue 24 item 4: 24 operating solves with outputs
+    # a .vtu for every solved row of history.csv, named by its row, none for the others
+    solved = [i for i, r in enumerate(rows) if r["solved_operating"] == "1"]
     vtus = sorted((out / "steps").glob("step_*.vtu"))
-    assert summary["steps"] == len(rows) == len(vtus)  # today: 21 steps, 24 rows, 24 files
+    assert [v.name for v in vtus] == [f"step_{i:04d}.vtu" for i in solved]
+    assert 2 <= len(solved) <= summary["scene_solves"]["operating"] < len(rows)
     pvd = (out / "flight.pvd").read_text()
     times = [float(t) for t in re.findall(r'timestep="([^"]+)"', pvd)]
-    assert len(times) == len(rows) and all(b > a for a, b in zip(times, times[1:]))  # strictly increasing
-    assert times == [float(r["hours"]) for r in rows]
+    files = re.findall(r'file="([^"]+)"', pvd)
+    assert files == [f"steps/{v.name}" for v in vtus] and all(b > a for a, b in zip(times, times[1:]))
+    assert times == [float(rows[i]["hours"]) for i in solved]
+    # a row without a solve has no structural value; its wear state and geometric margins are there
+    for r in rows:
+        own = r["solved_operating"] == "1"
+        assert all((r[c] != "") == own for c in ("weld_stress_pa", "tip_deflection_m", "margin_weld_stress"))
+        assert r["min_thickness_normal_m"] and r["margin_thickness"] and r["margin_edge_recession"]
     # the solver that ran and the package version
     assert summary["solver"] in ("pardiso", "cholmod", "scipy")
     assert summary["version"] == version("flightlife") == summary["versions"]["flightlife"]
-    # the governing trip is a row of the history (flight_3d.png shows that state)
-    assert any(abs(float(r["hours"]) - summary["life_hours"]) < 1e-9 for r in rows)
+    # the governing trip is a solved row of the history (flight_3d.png shows that state)
+    assert any(abs(float(rows[i]["hours"]) - summary["life_hours"]) < 1e-9 for i in solved)
 
 
 @pytest.mark.slow
@@ -64,9 +80,11 @@ def test_vtu_fields_agree_with_history_or_the_difference_is_named(life_run):
 
     out, _ = life_run
     rows = list(csv.DictReader(open(out / "history.csv")))
+    solved = [i for i, r in enumerate(rows) if r["solved_operating"] == "1"]
     pvd = (out / "flight.pvd").read_text()
     assert "max_von_mises_pa" in pvd and "effective_outer_radius_m" in pvd  # named in the series' note
-    for i in (0, len(rows) // 2, len(rows) - 1):
+    assert "a row without a solve has no file" in pvd
+    for i in (solved[0], solved[len(solved) // 2], solved[-1]):
         m = meshio.read(out / "steps" / f"step_{i:04d}.vtu")
         vm = float(m.point_data["von_mises_pa"].max())
         hist = float(rows[i]["max_von_mises_pa"])
@@ -120,7 +138,7 @@ def test_margins_plot_shows_every_margin_um_labelled_trips_and_a_title(monkeypat
 
 
 def test_colour_bar_range_is_round():
-    from cases.report.life import _round_range
+    from cases.report.flight_view import round_range as _round_range
 
     for lo, hi in ((0.0123, 1.4067), (0.3, 7.9), (120.0, 134.0)):
         a, b, n = _round_range(lo, hi)

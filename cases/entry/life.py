@@ -108,8 +108,8 @@ def run_life(
 
     ``inspection``: a gauge-reading file (``--inspection``): the life restarts from the model's state at
     the rate that best explains every campaign. ``model``: the operating scene's model as ``--model``
-    pins it. ``keep_fields``: keep every step's mesh and fields (outputs need them; every step is
-    then solved). ``progress``: the life-used bar on stderr.
+    pins it. ``keep_fields``: keep the mesh and fields of every solve (the ParaView files need them;
+    the same solves run either way). ``progress``: the life-used bar on stderr.
     """
     from ..life import predict_life
     from ..life.plan import life_plan

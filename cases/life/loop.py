@@ -109,9 +109,9 @@ def predict_life(
     ``inspection``: start from a measured state instead of a new flight. ``choice``: the operating
     scene's structural model (default: ``cases.scenes.selection.choose``, the case's ``fem.*`` / ``mesh.*``
     keys, or the cheapest model meeting ``accuracy.target``); ``choices``: any scene's model by name
-    (:func:`scene_choices`). ``keep_fields``: keep the mesh and stress field of every step (for the
-    ParaView export). Every scene the case runs (``cases.scenes.active``: the jam scene with
-    ``jam.enabled``) is tracked with its criteria.
+    (:func:`scene_choices`). ``keep_fields``: keep the mesh and stress field of every solve (for the
+    ParaView export; the same solves as without, ``cases.scenes.screening``). Every scene the case runs
+    (``cases.scenes.active``: the jam scene with ``jam.enabled``) is tracked with its criteria.
     """
     t_start = time.perf_counter()
     seconds = {"wear": 0.0, "mesh": 0.0, "fem": 0.0}
@@ -137,7 +137,7 @@ def predict_life(
         nominal_m=state.nominal_m,
         outer_radius_m=case["flight.outer_radius_m"],
         keep_fields=keep_fields,
-        screen=case["life.screening"] and not keep_fields,
+        screen=case["life.screening"],
         active=tuple(c.name for s in active for c in s.criteria),
     )
     run = LifeRun(setup, state, seconds)

@@ -60,7 +60,7 @@ class RunSetup:
     nominal_m: np.ndarray  # the new flight's thickness on it
     outer_radius_m: float
     keep_fields: bool
-    screen: bool  # cases.scenes.screening: solve only where a margin could trip (outputs need every step)
+    screen: bool  # cases.scenes.screening: solve only where a margin could trip (life.screening; outputs or not)
     active: tuple[str, ...]  # every criterion of the scenes run, scene by scene
 
     @property

@@ -1,7 +1,14 @@
 """The one matplotlib set-up of every plot the package writes: the file-only Agg backend
-(no display needed, also on a cluster worker), imported only when a plot is drawn."""
+(no display needed, also on a cluster worker), imported only when a plot is drawn.
+
+:func:`figure` is the cheaper of the two (docs/benchmarks.md): a ``matplotlib.figure.Figure`` that
+``savefig`` renders with Agg, without ``matplotlib.pyplot`` (its backend machinery and figure manager)
+and without a layout engine (each plot places its axes once, ``fig.subplots_adjust``). The life run's
+plots use it."""
 
 from __future__ import annotations
+
+from typing import Any
 
 
 def pyplot():
@@ -12,3 +19,24 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def figure(figsize: tuple[float, float], **kw) -> Any:
+    """A ``matplotlib.figure.Figure`` of ``figsize`` inches, drawn by Agg on ``savefig`` (no pyplot, no
+    layout engine: place its axes with ``subplots_adjust``)."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize, **kw)
+
+
+def preload() -> None:
+    """Import what :func:`figure` and its ``savefig`` to PNG need (before a fork shares it: ``cases.beside``)."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+
+
+def colormap(name: str) -> Any:
+    """The registered colour map ``name`` (``matplotlib.colormaps``; no pyplot)."""
+    import matplotlib
+
+    return matplotlib.colormaps[name]

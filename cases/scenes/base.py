@@ -133,9 +133,14 @@ class Scene(ABC):
         """The values of :attr:`history_columns` from one result."""
         return ()
 
+    def is_exact(self, result) -> bool:
+        """Whether ``result`` is the scene's exact value where it needs no solve (as its model's
+        ``SceneModel.is_exact``): history.csv writes it on a row without a solve (``cases.report.history``)."""
+        return False
+
     def plot_demands(self, ax, pred, hours) -> list[float]:
         """Draw the scene's stresses over ``hours`` (MPa) on ``ax`` with a title; return its tip deflection
-        (um) for the right axis (``cases.report.life.plot_margins``)."""
+        (um) for the right axis (``cases.report.life_plots.plot_margins``)."""
         raise NotImplementedError(f"the {self.name} scene draws no margins plot")
 
     def criterion(self, name: str) -> Criterion:

@@ -170,6 +170,9 @@ class JamScene(Scene):
 
     history_columns = ("jam_patch_stress_pa", "jam_weld_stress_pa")
 
+    def is_exact(self, result) -> bool:
+        return result.patch is None  # the lump passes the gap: every demand 0 (JamSceneModel.is_exact)
+
     def history_values(self, result) -> tuple[float, ...]:
         return (float(result.patch_stress_pa), float(result.weld_stress_pa))
 
