@@ -32,7 +32,6 @@ from .shaft import (  # noqa: F401
     applied_moment,
     component_element_forces,
     dof_points,
-    element_forces,
     peak_by_offset,
     peaks,
     shaft_forces,

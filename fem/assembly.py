@@ -95,20 +95,6 @@ def _combine(w: np.ndarray, la: np.ndarray, m: np.ndarray) -> None:
         w[i, i] += ms
 
 
-def element_stiffness(grads: np.ndarray, dx: np.ndarray, lam, mu) -> np.ndarray:
-    """Element stiffness matrices, shape (nel, 3 nb, 3 nb), of isotropic elasticity, from
-    gradients (nel, nqp, nbfun, 3) (:func:`scalar_gradients`): :func:`element_blocks` in the
-    vector-DOF order ``3 a + i``."""
-    return vector_order(element_blocks(grads.transpose(2, 3, 0, 1), dx, lam, mu))
-
-
-def vector_order(kb: np.ndarray) -> np.ndarray:
-    """Element matrices (nel, 3 nb, 3 nb) in the vector-DOF order ``3 a + i`` from the node
-    blocks (nel, nb, nb, 3, 3) of :func:`element_blocks` (a permutation copy)."""
-    nel, nb, _, dim, _ = kb.shape
-    return kb.transpose(0, 1, 3, 2, 4).reshape(nel, dim * nb, dim * nb)
-
-
 def vector_dofs(scalar_element_dofs: np.ndarray) -> np.ndarray:
     """Global vector DOFs per element (nel, 3 nb) from skfem's scalar ``element_dofs`` (nb, nel)."""
     d = scalar_element_dofs.T[:, :, None] * 3 + np.arange(3)

@@ -48,8 +48,8 @@ class ShaftForces:
 
 
 def shaft_forces(basis, topo: Topology, material: Material, u, fe_body, fe_face, fb) -> ShaftForces:
-    """The :class:`ShaftForces` of the displacement ``u`` (:func:`element_forces`, the element loads
-    taken off). The reactions come from them instead of a product of the whole K with u (the
+    """The :class:`ShaftForces` of the displacement ``u`` (the shaft elements' nodal forces
+    K_e u_e, :func:`component_element_forces`, the element loads taken off). The reactions come from them instead of a product of the whole K with u (the
     open model's K is never assembled: ``fem.blocks.UpperScatter``)."""
     se = topo.shaft_elements
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
@@ -75,14 +75,6 @@ def weld_stress(flight_mesh: FlightMeshLike, topo: Topology, shaft: ShaftForces)
     return linearised(shaft.forces, shaft.points, zeta, station[shaft.element], area, centres), t_root
 
 
-def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
-    """The elements' nodal forces K_e u_e (nel, 3 nb), in the vector-DOF order ``3 a + i``, as the
-    internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3):
-    the same as the element stiffness times the displacement (linear elasticity), without forming
-    the (3 nb)^2 matrices. ``grads`` (nel, nq, nb, 3) (``assembly.scalar_gradients``), ``dx`` (nel, nq)."""
-    return component_element_forces(_by_component(grads), dx, u_local, lam, mu)
-
-
 def _by_component(grads: np.ndarray) -> np.ndarray:
     """Gradients (nel, nq, nb, 3) (``assembly.scalar_gradients``) as [e, a, (j, q)] (nel, nb, 3 nq)."""
     nel, nq, nb, dim = grads.shape
@@ -90,8 +82,11 @@ def _by_component(grads: np.ndarray) -> np.ndarray:
 
 
 def component_element_forces(g: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
-    """:func:`element_forces` from the gradients by component, g[e, a, (j, q)] = dphi_a/dx_j at point q
-    (:func:`shaft_gradients`), one (nb x 3 nq) matrix per element that both batched products read:
+    """The elements' nodal forces K_e u_e (nel, 3 nb), in the vector-DOF order ``3 a + i``, as the
+    internal forces q_ai = sum_q w_q sigma_ij dphi_a/dx_j of the stress of ``u_local`` (nel, nb, 3),
+    without forming the (3 nb)^2 matrices; from the gradients by component, g[e, a, (j, q)] =
+    dphi_a/dx_j at point q (:func:`shaft_gradients`), one (nb x 3 nq) matrix per element that both
+    batched products read:
     H[e, i, (j, q)] = u_e^T g_e, then q_e = g_e S_e with S[e, (j, q), i] = w_q sigma_ij."""
     nel, nb, m = g.shape
     h = np.matmul(u_local.transpose(0, 2, 1), g).reshape(nel, 3, 3, -1).transpose(0, 3, 1, 2)  # [e, q, i, j]

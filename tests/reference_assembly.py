@@ -10,7 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from fem.assembly import CHUNK, element_blocks, vector_order
+from fem.assembly import CHUNK, element_blocks
+from fem.shaft import component_element_forces
 
 
 @dataclass(frozen=True)
@@ -64,3 +65,25 @@ def stiffness(basis, dofs: np.ndarray, pat: Pattern, lam, mu) -> sp.csr_matrix:
         sl = pat.scatter[lo * nloc * nloc:hi * nloc * nloc]
         data += np.bincount(sl, weights=ke.ravel(), minlength=pat.nnz)
     return sp.csr_matrix((data, pat.indices, pat.indptr), shape=(pat.n, pat.n))
+
+
+def vector_order(kb: np.ndarray) -> np.ndarray:
+    """Element matrices (nel, 3 nb, 3 nb) in the vector-DOF order ``3 a + i`` from the node
+    blocks (nel, nb, nb, 3, 3) of ``fem.assembly.element_blocks`` (a permutation copy)."""
+    nel, nb, _, dim, _ = kb.shape
+    return kb.transpose(0, 1, 3, 2, 4).reshape(nel, dim * nb, dim * nb)
+
+
+def element_stiffness(grads: np.ndarray, dx: np.ndarray, lam, mu) -> np.ndarray:
+    """Element stiffness matrices, shape (nel, 3 nb, 3 nb), of isotropic elasticity, from
+    gradients (nel, nqp, nbfun, 3) (``fem.assembly.scalar_gradients``): ``element_blocks`` in the
+    vector-DOF order ``3 a + i``."""
+    return vector_order(element_blocks(grads.transpose(2, 3, 0, 1), dx, lam, mu))
+
+
+def element_forces(grads: np.ndarray, dx: np.ndarray, u_local: np.ndarray, lam, mu) -> np.ndarray:
+    """The elements' nodal forces K_e u_e (nel, 3 nb) by ``fem.shaft.component_element_forces``, from
+    gradients (nel, nq, nb, 3) (``fem.assembly.scalar_gradients``) rearranged as [e, a, (j, q)]."""
+    nel, nq, nb, dim = grads.shape
+    g = grads.transpose(0, 2, 3, 1).reshape(nel, nb, dim * nq)
+    return component_element_forces(g, dx, u_local, lam, mu)

@@ -139,7 +139,7 @@ def test_node_blocks_equal_skfem_asm_with_a_material_per_element(name, monkeypat
     assert k.blocksize == (3, 3)
     assert abs(k.tocsr() - k_ref).max() <= 1e-13 * abs(k_ref).max()
     # the vector-DOF order of the same kernel (the weld's element matrices)
-    ke = assembly.element_stiffness(assembly.scalar_gradients(b), b.dx, LAM, MU)
+    ke = reference_assembly.element_stiffness(assembly.scalar_gradients(b), b.dx, LAM, MU)
     d = assembly.vector_dofs(b.element_dofs)
     k_vec = sp.csr_matrix((ke.ravel(), (np.repeat(d, d.shape[1], axis=1).ravel(), np.tile(d, (1, d.shape[1])).ravel())),
                           shape=k_ref.shape)
@@ -149,17 +149,15 @@ def test_node_blocks_equal_skfem_asm_with_a_material_per_element(name, monkeypat
 
 @pytest.mark.parametrize("name", list(ELEMENTS))
 def test_element_forces_from_the_stress_sum_to_skfem_s_stiffness_times_u(name):
-    """``fem.analysis.element_forces`` (the weld's nodal forces from the stress, no element matrix):
+    """``reference_assembly.element_forces`` (``fem.shaft.component_element_forces``: the weld's nodal forces from the stress, no element matrix):
     scattered over the mesh they equal skfem's assembled K u for a random displacement."""
-    from fem.analysis import element_forces
-
     spec = ELEMENTS[name]
     m = _mesh(spec.mesh_kind)
     b = Basis(m, spec.make(), intorder=spec.intorder)
     vb = Basis(m, ElementVector(spec.make()), intorder=spec.intorder)
     u = np.random.default_rng(3).standard_normal(vb.N)
     d = assembly.vector_dofs(b.element_dofs)
-    q = element_forces(assembly.scalar_gradients(b), b.dx, u.reshape(-1, 3)[b.element_dofs.T], LAM, MU)
+    q = reference_assembly.element_forces(assembly.scalar_gradients(b), b.dx, u.reshape(-1, 3)[b.element_dofs.T], LAM, MU)
     ku = asm(linear_elasticity(LAM, MU), vb) @ u
     got = np.bincount(d.ravel(), weights=q.ravel(), minlength=vb.N)
     assert np.abs(got - ku).max() <= 1e-12 * np.abs(ku).max()

@@ -83,7 +83,8 @@ def test_dof_points_of_their_owners_are_the_dof_locations():
     owner (Topology.dof_owner) equals CellValues.doflocs, and the shaft elements' gradients by
     component give skfem-layout element forces to round-off."""
     from fem import assembly
-    from fem.analysis import component_element_forces, dof_points, element_forces, shaft_gradients, topology
+    from fem.analysis import component_element_forces, dof_points, shaft_gradients, topology
+    from reference_assembly import element_forces
     from fem.cells import cell_values
     from fem.elements import element_spec
     from test_fem_support import sector

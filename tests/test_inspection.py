@@ -7,10 +7,25 @@ import pytest
 
 from cases import load_case
 from cases.input.errors import CaseError
-from cases.input.inspection import read_inspection
+from cases.input import adapters
+from cases.input.inspection import Inspection, read_inspections
 from cases.report.outputs import staged_output
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
+
+
+def read_inspection(path, case) -> Inspection:
+    """The latest inspection of a file, its thickness capped at the new flight's (the tests' view of
+    one campaign; ``cases.input.inspection.read_inspections`` reads every campaign as measured)."""
+    last = read_inspections(path, case)[-1]
+    t0 = adapters.nominal_thickness(case, last.radius_m)
+    return Inspection(
+        radius_m=last.radius_m,
+        thickness_m=np.minimum(last.thickness_m, t0),
+        operating_hours=last.operating_hours,
+        source=last.source,
+        date=last.date,
+    )
 
 
 def _write(tmp_path, body: str) -> Path:

@@ -94,7 +94,7 @@ def test_helicoid_form_thickness_criterion_is_local():
 def test_inspection_in_the_axial_basis_restarts_as_before():
     """The example inspection as it was before issue 10 (axial), read axially: 825.6 h remaining
     after 700 h, as then."""
-    from cases.input.inspection import read_inspection
+    from test_inspection import read_inspection
 
     case = load_case(CASES / "lx200.toml", AXIAL)
     insp = read_inspection(Path(__file__).parent / "data" / "lx200_inspection_axial.csv", case)
@@ -109,7 +109,7 @@ def test_inspection_reads_the_gauge_normal_to_the_face(tmp_path):
     gives the life from new within 0.5 %; a reading above the new sheet is refused naming the
     basis; a helicoid form is checked against its own thickness at each radius."""
     from cases.input.errors import CaseError
-    from cases.input.inspection import read_inspection
+    from test_inspection import read_inspection
 
     case = load_case(CASES / "lx200.toml")  # the example file is the default model's state (scripts/make_example_inspection.py)
     header = (CASES / "lx200_inspection.csv").read_text().split("radius_m")[0]

@@ -6,10 +6,29 @@ import numpy as np
 import pytest
 
 from wear import FlightGeometry, G, eq17_printed, fill_case, fill_case_q, fill_height, fill_parameter
-from wear.fill import table1_printed_case
 
 RPM = 2 * math.pi / 60
 GL_X, GL_W = np.polynomial.legendre.leggauss(4)
+
+
+def table1_printed_case(flight: FlightGeometry, fill: float, omega_rad_per_s: float, g: float = G) -> list[str]:
+    """The cases whose PRINTED Table 1 range contains (omega, phi) (the errata test's reading).
+
+    Case II's printed range is garbled beyond reading and is left out; case III
+    is taken as printed, with min(1 - q, 1 - 1/(4q)). The test below shows
+    that the printed ranges overlap (the corrected ones do not).
+    """
+    q = fill_parameter(omega_rad_per_s, flight, g)
+    out = []
+    if q <= fill <= 1.0 - q:
+        out.append("I")
+    if q > 0:
+        inv = 1.0 / (4.0 * q)
+        if fill >= min(1.0 - q, 1.0 - inv):
+            out.append("III")
+        if inv <= fill <= 1.0 - inv:
+            out.append("IV")
+    return out
 
 
 def _kinks(f, flight, fill, omega):

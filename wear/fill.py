@@ -143,23 +143,3 @@ def eq17_printed(
     if case == "IV":
         return h + a * (r**2 - h * g / (w * w) - ra**2 * (1.0 - phi * (ra**2 - ri**2) / ra**2))
     raise InputError(f"case = {case!r}: allowed one of 'I', 'II', 'III', 'IV'")
-
-
-def table1_printed_case(flight: FlightGeometry, fill: float, omega_rad_per_s: float, g: float = G) -> list[str]:
-    """The cases whose PRINTED Table 1 range contains (omega, phi).
-
-    Case II's printed range is garbled beyond reading and is left out; case III
-    is taken as printed, with min(1 - q, 1 - 1/(4q)). Used by the errata test
-    that shows the printed ranges overlap (the corrected ones do not).
-    """
-    q = fill_parameter(omega_rad_per_s, flight, g)
-    out = []
-    if q <= fill <= 1.0 - q:
-        out.append("I")
-    if q > 0:
-        inv = 1.0 / (4.0 * q)
-        if fill >= min(1.0 - q, 1.0 - inv):
-            out.append("III")
-        if inv <= fill <= 1.0 - inv:
-            out.append("IV")
-    return out

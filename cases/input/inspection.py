@@ -69,19 +69,6 @@ class Inspection:
     date: dt.date | None = None
 
 
-def read_inspection(path: str | Path, case: Case) -> Inspection:
-    """The latest inspection of a file (thickness capped at nominal), as measured."""
-    last = read_inspections(path, case)[-1]
-    t0 = adapters.nominal_thickness(case, last.radius_m)
-    return Inspection(
-        radius_m=last.radius_m,
-        thickness_m=np.minimum(last.thickness_m, t0),
-        operating_hours=last.operating_hours,
-        source=last.source,
-        date=last.date,
-    )
-
-
 def _column(header: tuple[str, ...], options: dict[str, float], label: str) -> tuple[str, float]:
     found = [c for c in options if c in header]
     if len(found) > 1:
