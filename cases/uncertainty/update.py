@@ -24,7 +24,7 @@ beta < 1, the largest beta with ESS >= n / 4) for the fit only. It stops when a 
 beta = 1 has ESS >= n / 2 (or after ``max_rounds``); the last round's weighted points are
 the posterior, and its ESS is reported.
 
-Remaining life (issue 23): ``n`` posterior draws (systematic resampling), each the life of
+Remaining life: ``n`` posterior draws (systematic resampling), each the life of
 the model under that draw from new (``run_samples``: grouped and time-scaled like a prior
 sample, ``scaling``) minus the latest inspection's hours. Between and beyond the readings
 the thickness is the model's under the draw, constrained by the readings through the
@@ -32,7 +32,7 @@ likelihood, so the outer edge (where the flight wears fastest and the life is de
 comes from the physics, never from the nearest reading; a misfit beyond the gauge scatter
 is reported (``fit_warnings``), not extrapolated.
 
-The plain restart (``flightlife life --inspection`` without ``--samples``, issue 23 item 2):
+The plain restart (``flightlife life --inspection`` without ``--samples``):
 the one rate factor s that best explains every campaign (``fit_rate``): the minimum of
 1/2 chi^2(s) - ln p(ln s), maximum a posteriori when the case's ``[uncertainty]`` gives the
 rate key a prior, weighted least squares (p = 1) otherwise; its standard deviation in ln s
