@@ -8,9 +8,7 @@ one, the 3-D view. Figures are the run's own PNGs, inline as ``data:`` URIs: the
 network and no other file, and prints to PDF from a browser (``@media print``: no page break
 inside a figure or table).
 
-The page carries one small inline script: when the page has loaded it marks every figure
-``data-rendered="yes"`` or ``"no"`` (the image decoded with a width) and the body
-``data-figures="rendered/total"``, for a headless browser's check (tests/test_report_browser.py).
+The page itself (its blocks, style and check script) is ``cases.report.page``.
 
 Pure writing: the builders take the results as they were written (a ``LifePrediction``, the
 summary's extra dict, the run's folder); nothing here computes physics.
@@ -18,138 +16,13 @@ summary's extra dict, the run's folder); nothing here computes physics.
 
 from __future__ import annotations
 
-import base64
 import datetime as dt
-import html
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+
+from .page import CHECK_SCRIPT, STYLE, Figure, Para, Section, Table, render, write  # noqa: F401  (their old place)
 
 REPORT_NAME = "report.html"
-
-
-@dataclass(frozen=True)
-class Para:
-    text: str
-
-
-@dataclass(frozen=True)
-class Table:
-    header: tuple[str, ...]
-    rows: tuple[tuple[str, ...], ...]
-    caption: str = ""
-
-
-@dataclass(frozen=True)
-class Figure:
-    png: bytes
-    caption: str
-
-
-@dataclass(frozen=True)
-class Section:
-    title: str
-    blocks: tuple[Any, ...]
-
-
-STYLE = """
-body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 2em auto; max-width: 60em; color: #111;
-       line-height: 1.4; }
-h1 { font-size: 1.5em; margin-bottom: 0.2em; }
-.answer { font-size: 1.25em; font-weight: bold; border: 2px solid #1f4e79; padding: 0.6em; background: #eef4fa; }
-.meta { color: #555; font-size: 0.85em; }
-h2 { font-size: 1.15em; border-bottom: 1px solid #999; margin-top: 1.6em; }
-table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0; }
-th, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
-th { background: #f0f0f0; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; }
-figure { margin: 0.8em 0; }
-figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
-figcaption { font-size: 0.85em; color: #333; }
-@media print {
-  body { margin: 0; max-width: none; }
-  figure, table, .answer { page-break-inside: avoid; break-inside: avoid; }
-  h2 { page-break-after: avoid; break-after: avoid; }
-}
-"""
-
-CHECK_SCRIPT = """
-window.addEventListener("load", function () {
-  var imgs = document.querySelectorAll("figure img"), ok = 0;
-  imgs.forEach(function (im) {
-    var good = im.complete && im.naturalWidth > 0;
-    im.setAttribute("data-rendered", good ? "yes" : "no");
-    if (good) { ok += 1; }
-  });
-  document.body.setAttribute("data-figures", ok + "/" + imgs.length);
-});
-"""
-
-
-def _e(text: Any) -> str:
-    return html.escape(str(text), quote=True)
-
-
-def _is_num(s: str) -> bool:
-    try:
-        float(s.replace(",", "").replace(" h", "").replace(" %", ""))
-        return True
-    except ValueError:
-        return False
-
-
-def render(title: str, sentence: str, sections: Sequence[Section], meta: str = "") -> str:
-    """The HTML text of a report."""
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en">',
-        "<head>",
-        '<meta charset="utf-8">',
-        f"<title>{_e(title)}</title>",
-        f"<style>{STYLE}</style>",
-        f"<script>{CHECK_SCRIPT}</script>",
-        "</head>",
-        "<body>",
-        f"<h1>{_e(title)}</h1>",
-        f'<p class="answer">{_e(sentence)}</p>',
-    ]
-    if meta:
-        parts.append(f'<p class="meta">{_e(meta)}</p>')
-    for sec in sections:
-        parts.append(f"<section><h2>{_e(sec.title)}</h2>")
-        for b in sec.blocks:
-            parts.append(_block(b))
-        parts.append("</section>")
-    parts += ["</body>", "</html>", ""]
-    return "\n".join(parts)
-
-
-def _block(b) -> str:
-    if isinstance(b, Para):
-        return f"<p>{_e(b.text)}</p>"
-    if isinstance(b, Figure):
-        data = base64.b64encode(b.png).decode("ascii")
-        return (
-            f'<figure><img src="data:image/png;base64,{data}" alt="{_e(b.caption)}">'
-            f"<figcaption>{_e(b.caption)}</figcaption></figure>"
-        )
-    if isinstance(b, Table):
-        head = "".join(f"<th>{_e(h)}</th>" for h in b.header)
-        rows = "".join(
-            "<tr>"
-            + "".join(f'<td class="num">{_e(c)}</td>' if _is_num(str(c)) else f"<td>{_e(c)}</td>" for c in r)
-            + "</tr>"
-            for r in b.rows
-        )
-        cap = f"<caption>{_e(b.caption)}</caption>" if b.caption else ""
-        return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
-    raise TypeError(f"not a report block: {type(b).__name__}")
-
-
-def write(path: Path, title: str, sentence: str, sections: Sequence[Section], meta: str = "") -> Path:
-    Path(path).write_text(render(title, sentence, sections, meta), encoding="utf-8")
-    return Path(path)
 
 
 # ---------------------------------------------------------------- content helpers
@@ -280,10 +153,31 @@ def design_blocks(req: dict | None) -> list:
 
 
 def life_report(pred, extra: dict, folder: Path, warnings: Sequence[str] = ()) -> Path:
-    """``report.html`` of a ``flightlife life`` run, from its written figures in ``folder``."""
-    summary = pred.summary()
-    plan = extra.get("plan")
+    """``report.html`` of a ``flightlife life`` run, from its written figures in ``folder``: the answer, the
+    inputs, the margins, the thickness, the inspections and the design check where there are any, the
+    flight at failure."""
+    head, sentence, meta = _life_heading(pred, extra)
+    sections = [
+        Section("The answer", (Para(head + "."), *plan_blocks(extra.get("plan")))),
+        _inputs_section(extra),
+        _margins_section(pred, folder),
+        _thickness_section(folder),
+    ]
+    fb = fit_blocks(extra.get("inspection_fit"), warnings)
+    if fb:
+        sections.append(Section("Inspections: the wear rate they imply", tuple(fb)))
+    db = design_blocks(extra.get("requirements"))
+    if db:
+        sections.append(Section("Design check", tuple(db)))
+    shown = _fig(folder, "flight_3d.png", "The worn flight at the governing trip (3-D view), as its scene solved it.")
+    sections.append(Section("The flight at failure", tuple(shown)))
     name = Path(str(extra.get("case_file", "case"))).stem
+    return write(Path(folder) / REPORT_NAME, f"flightlife report: {name}", sentence, sections, meta)
+
+
+def _life_heading(pred, extra: dict) -> tuple[str, str, str]:
+    """The life's one line, the page's sentence (the plan's, else that line) and its meta line."""
+    plan = extra.get("plan")
     head = (
         f"life {pred.life_hours:,.1f} h, governed by {pred.governing_criterion}"
         if pred.life_hours is not None
@@ -297,52 +191,48 @@ def life_report(pred, extra: dict, folder: Path, warnings: Sequence[str] = ()) -
         + (f"inspection {extra['inspection']}; " if extra.get("inspection") else "")
         + f"model {pred.model}; written {dt.datetime.now().astimezone().isoformat(timespec='seconds')}"
     )
-    sections = [
-        Section("The answer", (Para(head + "."), *plan_blocks(plan))),
-        Section(
-            "Inputs and their sources",
-            (
-                Para(
-                    f"Case file {extra.get('case_file')}; overrides: {', '.join(extra.get('overrides') or []) or 'none'}; "
-                    f"inspection file: {extra.get('inspection') or 'none'}."
-                ),
-                inputs_table(extra.get("case", {}), extra.get("overrides") or []),
-            ),
-        ),
-        Section(
-            "Governing criterion and margins over time",
-            (
-                criteria_table(summary),
-                *_fig(folder, "margins.png", "The operating scene's stresses, tip deflection and margins over time."),
-                *_fig(folder, "margins_jam.png", "The jam scene: a lump at the drive's torque limit on the worn edge."),
-            ),
-        ),
-        Section(
-            "Thickness: the trend, the readings and the limit",
-            (
-                *_fig(
-                    folder,
-                    "trend.png",
-                    "The thinnest radius's thickness over time with its band, the readings at "
-                    "their radii on the model's curves, the limit and the plan's hours.",
-                ),
-                *_fig(folder, "thickness.png", "The thickness profile from new to the life."),
-            ),
-        ),
-    ]
-    fb = fit_blocks(extra.get("inspection_fit"), warnings)
-    if fb:
-        sections.append(Section("Inspections: the wear rate they imply", tuple(fb)))
-    db = design_blocks(extra.get("requirements"))
-    if db:
-        sections.append(Section("Design check", tuple(db)))
-    sections.append(
-        Section(
-            "The flight at failure",
-            tuple(_fig(folder, "flight_3d.png", "The worn flight at the governing trip (3-D view).")),
-        )
+    return head, sentence, meta
+
+
+def _inputs_section(extra: dict) -> Section:
+    overrides = ", ".join(extra.get("overrides") or []) or "none"
+    text = (
+        f"Case file {extra.get('case_file')}; overrides: {overrides}; "
+        f"inspection file: {extra.get('inspection') or 'none'}."
     )
-    return write(Path(folder) / REPORT_NAME, f"flightlife report: {name}", sentence, sections, meta)
+    return Section(
+        "Inputs and their sources", (Para(text), inputs_table(extra.get("case", {}), extra.get("overrides") or []))
+    )
+
+
+def _margins_section(pred, folder: Path) -> Section:
+    margins = (
+        "The operating scene's stresses, tip deflection and margins over time: the structural values at "
+        "the states the loop solved (markers), the thickness and geometric margins at every step."
+    )
+    jam = "The jam scene: a lump at the drive's torque limit on the worn edge."
+    return Section(
+        "Governing criterion and margins over time",
+        (
+            criteria_table(pred.summary()),
+            *_fig(folder, "margins.png", margins),
+            *_fig(folder, "margins_jam.png", jam),
+        ),
+    )
+
+
+def _thickness_section(folder: Path) -> Section:
+    trend = (
+        "The thinnest radius's thickness over time with its band, the readings at "
+        "their radii on the model's curves, the limit and the plan's hours."
+    )
+    return Section(
+        "Thickness: the trend, the readings and the limit",
+        (
+            *_fig(folder, "trend.png", trend),
+            *_fig(folder, "thickness.png", "The thickness profile from new to the life."),
+        ),
+    )
 
 
 def samples_report(body: dict, folder: Path) -> Path:
@@ -353,69 +243,56 @@ def samples_report(body: dict, folder: Path) -> Path:
     sentence = plan["sentence"][0].upper() + plan["sentence"][1:] + "." if plan else "No plan."
     sections = [Section("The answer", tuple(plan_blocks(plan)))]
     if "posterior" in body:
-        q = body["remaining"].get("remaining", {})
-        rows = [
-            (
-                k,
-                f"{v['prior']['P50']:.4g} [{v['prior']['P5']:.4g}, {v['prior']['P95']:.4g}]",
-                f"{v['posterior']['P50']:.4g} [{v['posterior']['P5']:.4g}, {v['posterior']['P95']:.4g}]",
-            )
-            for k, v in body["posterior"].items()
-        ]
-        sections.append(
-            Section(
-                "Inspections and the updated inputs",
-                (
-                    Para(
-                        f"{len(body['inspections_hours'])} inspection(s) at "
-                        + ", ".join(f"{h:,.0f}" for h in body["inspections_hours"])
-                        + f" h; remaining life after the last: P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, "
-                        f"P95 {_h(q.get('P95'))}."
-                    ),
-                    Table(("key", "prior P50 [P5, P95]", "posterior P50 [P5, P95]"), tuple(rows)),
-                    *_fig(
-                        folder,
-                        "trend.png",
-                        "Thickness trend: the readings on the model at the rate fitted to every "
-                        "campaign, its 90 % band, up to the limit, with the plan's hours.",
-                    ),
-                    *_fig(folder, "remaining_cdf.png", "The remaining-life distribution after the latest inspection."),
-                ),
-            )
-        )
+        sections.append(_update_section(body, folder))
     else:
-        st = body.get("statistics", {})
-        rows = tuple(
-            (k, _h(v["hours"]), f"[{_h(v['ci95'][0])}, {_h(v['ci95'][1])}]") for k, v in st.get("quantiles", {}).items()
-        )
-        sections.append(
-            Section(
-                "The life distribution",
-                (
-                    Table(("quantile", "life", "95 % interval"), rows),
-                    *_fig(folder, "life_cdf.png", "The life's distribution over the case's [uncertainty]."),
-                ),
-            )
-        )
-        sens = _fig(folder, "sensitivity.png", "First-order and total Sobol' indices of the life.")
-        skipped = body.get("sensitivity_skipped")
-        sections.append(
-            Section(
-                "What the life depends on",
-                tuple(sens) or (Para(f"Sobol' indices not computed{': ' + skipped if skipped else ''}."),),
-            )
-        )
-    sections.append(
-        Section(
-            "Inputs",
-            (
-                Para(
-                    f"Case file {body.get('case_file')}; overrides: {', '.join(body.get('overrides') or []) or 'none'}."
-                ),
-            ),
-        )
-    )
+        sections += _distribution_sections(body, folder)
+    overrides = ", ".join(body.get("overrides") or []) or "none"
+    sections.append(Section("Inputs", (Para(f"Case file {body.get('case_file')}; overrides: {overrides}."),)))
     return write(Path(folder) / REPORT_NAME, f"flightlife report: {name} (distribution)", sentence, sections)
+
+
+def _update_section(body: dict, folder: Path) -> Section:
+    """The update from inspections: the campaigns, the remaining life, each key's prior and posterior."""
+    q = body["remaining"].get("remaining", {})
+
+    def band(d: dict) -> str:
+        return f"{d['P50']:.4g} [{d['P5']:.4g}, {d['P95']:.4g}]"
+
+    rows = [(k, band(v["prior"]), band(v["posterior"])) for k, v in body["posterior"].items()]
+    hours = ", ".join(f"{h:,.0f}" for h in body["inspections_hours"])
+    text = (
+        f"{len(body['inspections_hours'])} inspection(s) at {hours} h; remaining life after the last: "
+        f"P5 {_h(q.get('P5'))}, P50 {_h(q.get('P50'))}, P95 {_h(q.get('P95'))}."
+    )
+    trend = (
+        "Thickness trend: the readings on the model at the rate fitted to every "
+        "campaign, its 90 % band, up to the limit, with the plan's hours."
+    )
+    return Section(
+        "Inspections and the updated inputs",
+        (
+            Para(text),
+            Table(("key", "prior P50 [P5, P95]", "posterior P50 [P5, P95]"), tuple(rows)),
+            *_fig(folder, "trend.png", trend),
+            *_fig(folder, "remaining_cdf.png", "The remaining-life distribution after the latest inspection."),
+        ),
+    )
+
+
+def _distribution_sections(body: dict, folder: Path) -> list[Section]:
+    """The life distribution (quantiles and their intervals, the CDF) and what it depends on (Sobol')."""
+    st = body.get("statistics", {})
+    rows = tuple(
+        (k, _h(v["hours"]), f"[{_h(v['ci95'][0])}, {_h(v['ci95'][1])}]") for k, v in st.get("quantiles", {}).items()
+    )
+    cdf = _fig(folder, "life_cdf.png", "The life's distribution over the case's [uncertainty].")
+    sens = _fig(folder, "sensitivity.png", "First-order and total Sobol' indices of the life.")
+    skipped = body.get("sensitivity_skipped")
+    why = (Para(f"Sobol' indices not computed{': ' + skipped if skipped else ''}."),)
+    return [
+        Section("The life distribution", (Table(("quantile", "life", "95 % interval"), rows), *cdf)),
+        Section("What the life depends on", tuple(sens) or why),
+    ]
 
 
 def sweep_report(

@@ -19,15 +19,16 @@ from pathlib import Path
 import numpy as np
 
 from ..input import adapters
-from .plotting import pyplot
+from .plotting import colormap, figure
 
 Z90 = 1.6448536269514722
 MAX_CURVES = 8
 
 
 def _curve(wm, st, times_s: np.ndarray) -> np.ndarray:
-    """Thickness at every radius of ``st`` for every time (closed form, ``cases.uncertainty.update``)."""
-    from ..uncertainty.update import thickness_at
+    """Thickness at every radius of ``st`` for every time (closed form, ``cases.uncertainty.readings``;
+    not through ``update``, whose scipy.stats import is most of a second)."""
+    from ..uncertainty.readings import thickness_at
 
     return np.asarray(thickness_at(wm, st, times_s))
 
@@ -46,7 +47,6 @@ def _until_limit(h: np.ndarray, t: np.ndarray, limit: float) -> tuple[np.ndarray
 
 def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | None = None) -> None:
     """``trend.png`` (module doc). ``case``: the case the run used (the fitted rate after inspections)."""
-    plt = pyplot()
     frac = pred.limits.get("min_thickness_fraction") or 0.5
     i_fail = pred.failure_index()
     s_fail = pred.history[i_fail]
@@ -64,7 +64,9 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
     sd = (plan or {}).get("rate_sd_ln")
     centre = (plan or {}).get("rate_centre_ln") or 0.0
 
-    fig, ax = plt.subplots(figsize=(7.5, 4.6), constrained_layout=True)
+    fig = figure((7.5, 4.6))
+    ax = fig.subplots()
+    fig.subplots_adjust(left=0.09, right=0.97 if not inspections else 0.93, top=0.93, bottom=0.11)
     wm, st = adapters.wear_setup(case, np.array([r_crit]))
     t_mid = _curve(wm, st, h * 3600.0 * math.exp(centre))[:, 0] * 1e3
     if sd:
@@ -97,12 +99,10 @@ def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | 
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def _readings(fig, ax, pred, case, inspections: Sequence, h, frac: float, centre: float) -> None:
     """The readings coloured by radius, each radius's model curve to its limit, and the colour bar."""
-    plt = pyplot()
     readings = [
         (float(r), float(t), float(i.operating_hours)) for i in inspections for r, t in zip(i.radius_m, i.thickness_m)
     ]
@@ -111,7 +111,7 @@ def _readings(fig, ax, pred, case, inspections: Sequence, h, frac: float, centre
     radii = np.unique(np.round([r for r, _, _ in readings], 6))
     shown = radii if radii.size <= MAX_CURVES else np.quantile(radii, np.linspace(0, 1, MAX_CURVES // 2 + 1))
     rmin, rmax = float(pred.radius_m[0]), float(pred.radius_m[-1])
-    cmap = plt.get_cmap("viridis")
+    cmap = colormap("viridis")
 
     def colour(r):
         return cmap((r - rmin) / max(rmax - rmin, 1e-12))
