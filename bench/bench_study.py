@@ -22,7 +22,8 @@ import numpy as np
 from cases import load_case
 from cases.life import predict_life
 from cases.scenes.models import ModelChoice, load_cases, make_model
-from cases.scenes.selection import LEVELS, Rung, rung_of, select
+from cases.scenes.ladder import LEVELS, Rung, rung_of
+from cases.scenes.selection import select
 from cases.report.pareto import pareto_front
 from cases.report.study import richardson
 

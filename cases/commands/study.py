@@ -43,7 +43,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..input.errors import CaseError
     from ..report.outputs import staged_output
-    from ..report.study import plot, run_study, summary, write_csv
+    from ..report.study import run_study
+    from ..report.study_outputs import plot, summary, write_csv
 
     case = case_from_args(args)
     if args.target is not None and not 0.0 < args.target <= 0.5:

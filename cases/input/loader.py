@@ -164,7 +164,7 @@ def validate(nested: Mapping[str, Any], source: str = "") -> Case:
             values[full] = None if key.default is REQUIRED else key.default
 
     _check_consistency(values)
-    defaulted = frozenset()
+    defaulted: frozenset[str] = frozenset()
     if values["wear.coefficient"] is None:  # K belongs to its model (cases.input.calibrated; issue 22)
         from .calibrated import default_coefficient
 

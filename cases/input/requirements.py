@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 from .errors import CaseError, out_of_range
 from .schema import REQUIREMENT_KEYS
@@ -141,6 +141,18 @@ def _number(key: str, value: Any) -> float | int:
     if not spec.in_range(float(value)):
         raise out_of_range(label, value, spec.allowed())
     return float(value) if spec.kind is float else value
+
+
+@overload
+def parse_requirements(raw: None, uncertain_keys: Iterable[str] = ()) -> None: ...
+
+
+@overload
+def parse_requirements(raw: Mapping[str, Any], uncertain_keys: Iterable[str] = ()) -> Requirements: ...
+
+
+@overload
+def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirements | None: ...
 
 
 def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirements | None:

@@ -20,12 +20,8 @@ Where the quantile comes from (``Plan.basis``):
 
 The next inspection (``RULE``): half the remaining hours to the replace-by hour, capped by
 ``plan.max_interval_hours`` (the half-life rule of API 510 / API 570 inspection intervals:
-the interval at most half the remaining life, and a maximum interval). Its value: the
-expected narrowing of the rate's uncertainty by a survey at that hour at the same radii as
-the last one (a new flight: nine radii from 10 % to 90 % of the flight's width), from the
-Fisher information of the gauge likelihood at the current rate, I = sum_k (d t_k / d ln s)^2
-/ sigma^2 (sigma = ``inspection.gauge_sigma_m``): sd_after = (sd^-2 + I)^-1/2, and the
-replace-by hour that sd would give if the rate is as estimated.
+the interval at most half the remaining life, and a maximum interval). Its value, the
+expected narrowing of the rate's uncertainty by a survey at that hour: ``cases.life.survey_value``.
 
 Dates: from the last inspection's ``date`` (or ``plan.start_date`` for a flight without a
 dated inspection: the day it entered service) at ``plan.hours_per_week`` operating hours per
@@ -46,15 +42,14 @@ from typing import Any
 
 import numpy as np
 
-from ..input import adapters
 from ..input.errors import CaseError
 from ..input.loader import Case
+from .survey_value import expected_narrowing
 
 RULE = (
     "half the remaining hours to the replace-by hour, capped by plan.max_interval_hours "
     "(API 510 / 570 half-life rule) and never past life.max_hours"
 )
-SECONDS_PER_HOUR = 3600.0
 _N = NormalDist()
 
 
@@ -107,7 +102,7 @@ class Plan:
                 f"no replacement needed within the horizon (life.max_hours) at {_pct(self.risk)} risk; "
                 f"next inspection by {_when(self, self.next_inspection_hours)}"
             )
-        if self.remaining_hours <= 0:
+        if self.replace_by_hours <= self.last_hours:  # no hours remain
             return f"replace now: the flight has reached its replace-by hour at {_pct(self.risk)} risk"
         return (
             f"replace by {_when(self, self.replace_by_hours)} at {_pct(self.risk)} risk; "
@@ -210,7 +205,7 @@ def start_date(case: Case, last_date: dt.date | None) -> dt.date | None:
 
 def next_inspection(
     case: Case, last_hours: float, replace_by_hours: float | None, life_hours: float | None = None
-) -> float | None:
+) -> float:
     """``RULE``: half the hours to the replace-by hour (without one: to the life, where there is one),
     at most ``plan.max_interval_hours``, and never past ``life.max_hours``, the horizon the model was
     run to (a flight that outlives it is inspected at the horizon, not beyond what was simulated)."""
@@ -221,44 +216,6 @@ def next_inspection(
     if replace_by_hours is None:
         return min(last_hours + cap, horizon)
     return min(last_hours + min(0.5 * max(0.0, replace_by_hours - last_hours), cap), horizon)
-
-
-def survey_radii(case: Case, last_radii_m: np.ndarray | None) -> tuple[np.ndarray, str]:
-    if last_radii_m is not None and len(last_radii_m):
-        return np.asarray(last_radii_m, dtype=float), f"a survey at the {len(last_radii_m)} radii of the last one"
-    ri, ra = case["flight.inner_radius_m"], case["flight.outer_radius_m"]
-    return ri + (ra - ri) * np.linspace(0.1, 0.9, 9), "a survey at nine radii, 10-90 % of the flight's width"
-
-
-def fisher_information(case: Case, rate_case: Case, radii_m: np.ndarray, hours: float) -> float:
-    """Information on ln s of one survey at ``hours`` (module doc), at the rate of ``rate_case``:
-    a central difference of the model's thickness in ln s (the time scaling: t(T; s e^h) = t(T e^h; s))."""
-    wm, st = adapters.wear_setup(rate_case, np.asarray(radii_m, dtype=float))
-    h = 1e-4
-    tp = np.asarray(wm.advance(st, hours * SECONDS_PER_HOUR * math.exp(h)).thickness_left_m)
-    tm = np.asarray(wm.advance(st, hours * SECONDS_PER_HOUR * math.exp(-h)).thickness_left_m)
-    d = (tp - tm) / (2 * h)
-    return float(np.sum(d * d)) / case["inspection.gauge_sigma_m"] ** 2
-
-
-def expected_narrowing(
-    case: Case, rate_case: Case, sd_log: float, last_radii_m, at_hours: float, median_life_hours: float
-) -> dict[str, Any]:
-    """What a survey at ``at_hours`` is expected to do to the rate's spread (module doc: Fisher
-    information at the rate of ``rate_case``) and to the replace-by hour, if the rate is as estimated."""
-    radii, survey = survey_radii(case, last_radii_m)
-    info = fisher_information(case, rate_case, radii, at_hours)
-    sd_after = 1.0 / math.sqrt(sd_log**-2 + info)
-    z = _N.inv_cdf(1 - case["plan.risk"])
-    return {
-        "survey": survey,
-        "at_hours": at_hours,
-        "sd_ln_now": sd_log,
-        "sd_ln_after": sd_after,
-        "factor90_now": math.exp(1.6448536269514722 * sd_log),
-        "factor90_after": math.exp(1.6448536269514722 * sd_after),
-        "replace_by_after_hours": max(at_hours, median_life_hours * math.exp(-z * sd_after)),
-    }
 
 
 def prior_spread(u, run_value: float) -> tuple[float, float] | None:
@@ -290,25 +247,25 @@ def plan_from_rate(
     notes: list[str] = []
     hpw, date0 = case["plan.hours_per_week"], start_date(case, last_date)
     z = _N.inv_cdf(1 - risk)
-    spread = sd_log is not None and math.isfinite(sd_log)
+    sd = sd_log if sd_log is not None and math.isfinite(sd_log) else None  # None: no spread
     rb = median = None
     if life_hours is None:
         notes.append("the life at the estimated rate is beyond life.max_hours")
     else:
         median = life_hours * math.exp(-centre_log)
-        if not spread:
+        if sd is None:
             notes.append(
                 "the rate has no spread to take a quantile of (no inspection with wear, and the case "
                 "gives the rate no lognormal prior); --samples for the other inputs"
             )
         else:
-            rb = max(last_hours, median * math.exp(-z * sd_log))
+            rb = max(last_hours, median * math.exp(-z * sd))
             if rb > case["life.max_hours"]:
                 rb = None
     nxt = next_inspection(case, last_hours, rb, median)
     narrowing = None
-    if rb is not None and nxt > last_hours and spread:
-        narrowing = expected_narrowing(case, rate_case, sd_log, last_radii_m, nxt, median)
+    if rb is not None and median is not None and sd is not None and nxt > last_hours:
+        narrowing = expected_narrowing(case, rate_case, sd, last_radii_m, nxt, median)
     return Plan(
         risk=risk,
         basis=basis,
@@ -323,7 +280,7 @@ def plan_from_rate(
         notes=tuple(notes),
         rate_sd_log=sd_log,
         rate_centre_log=centre_log,
-        no_quantile=None if spread or life_hours is None else "the wear rate has no stated spread",
+        no_quantile=None if sd is not None or life_hours is None else "the wear rate has no stated spread",
     )
 
 
@@ -396,7 +353,7 @@ def life_plan(case: Case, pred, restart=None) -> Plan:
     key = rate_key(case)
     prior = next((u for u in parse_uncertainty(dict(case.uncertainty), case.values) if u.key == key), None)
     spread = prior_spread(prior, case[key]) if prior is not None else None
-    if spread is None:
+    if prior is None or spread is None:
         basis = (
             f"no spread: the case's [uncertainty] gives {key} no lognormal prior and there is no inspection "
             "(--samples for the other inputs)"

@@ -5,7 +5,7 @@ the state of its governing trip). Every point of the ladder (:func:`ladder`) is 
 and compared with a converged reference:
 
 - the reference is the finest solution of the reference family (helical-periodic sector,
-  HexS2, levels ``cases.scenes.selection.LEVELS``), extrapolated by Richardson from its three
+  HexS2, levels ``cases.scenes.ladder.LEVELS``), extrapolated by Richardson from its three
   finest levels when the observed order p = log2(d1 / d2) is sane (monotone differences,
   0.5 < p < 6; else the finest value itself); the order and the other families' own
   extrapolations (their spread is the reference's uncertainty) are reported;
@@ -26,23 +26,25 @@ lies on it.
 
 from __future__ import annotations
 
-import csv
 import math
 import statistics
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ..input import adapters
 from ..input.errors import CaseError
 from ..input.loader import Case
-from ..life import predict_life
+from ..life import LifePrediction, Snapshot, predict_life
+from ..scenes.ladder import ELEMENT_NAMES, LEVELS, Rung, rung_of
 from ..scenes.models import ModelChoice, load_cases, make_model
-from ..scenes.selection import ELEMENT_NAMES, LEVELS, Rung, rung_of, select
+from ..scenes.selection import select
 from .pareto import pareto_front
-from .plotting import pyplot
+
+if TYPE_CHECKING:
+    from fem import StressResult
 
 COLUMNS = (
     "model",
@@ -182,18 +184,24 @@ def richardson(values) -> tuple[float, float, bool]:
     return f3 + d2 / (2.0**p - 1.0), p, True
 
 
-def _measure(case: Case, lcs, rung: Rung, radius, thickness, repeats: int) -> Point:
+def _measure(case: Case, lcs, rung: Rung, radius, thickness, repeats: int, say) -> Point:
+    """``rung`` on the worn state: its DOFs, its first (cold) and median wall time, its weld stress and tip."""
     t0 = time.perf_counter()
     model = make_model(case, lcs, rung.choice(case))
     s = model.evaluate(radius, thickness, keep_fields=True)
     cold = time.perf_counter() - t0
-    dofs = 0 if s.fields is None else int(s.fields[1].dofs)
+    dofs = 0 if s.fields is None else int(cast("tuple[object, StressResult]", s.fields)[1].dofs)  # keep_fields
     times = []
     for _ in range(repeats):
         t1 = time.perf_counter()
         model.evaluate(radius, thickness)
         times.append(time.perf_counter() - t1)
-    return Point(rung, dofs, statistics.median(times), cold, float(s.weld_stress_pa), float(s.tip_deflection_m))
+    p = Point(rung, dofs, statistics.median(times), cold, float(s.weld_stress_pa), float(s.tip_deflection_m))
+    say(
+        f"{rung.label:28s} {p.dofs:7d} DOFs {p.wall_s * 1e3:9.1f} ms  weld {p.weld_stress_pa / 1e6:.5f} MPa  "
+        f"tip {p.tip_deflection_m * 1e6:.5f} um"
+    )
+    return p
 
 
 def _life(case: Case, rung: Rung) -> tuple[float, float, float]:
@@ -253,8 +261,42 @@ def run_study(
     t_all = time.perf_counter()
     say = log or (lambda msg: None)
     target = target if target is not None else (case["accuracy.target"] or 0.01)
-    repeats = 3 if quick else 5
     life_budget_s = life_budget_s if life_budget_s is not None else (1.0 if quick else 60.0)
+    base, fail = worn_state(case, say)
+    lcs = load_cases(case)
+    chosen_rung = rung_of(select(case, target).choice)
+    case_default = rung_of(ModelChoice.from_case(case))
+    rungs = ladder(quick)
+    for extra in (chosen_rung, case_default):
+        if extra not in rungs:
+            rungs.append(extra)
+    measured = [_measure(case, lcs, rung, base.radius_m, fail.thickness_m, 3 if quick else 5, say) for rung in rungs]
+    ref_fam = _family(measured, "HexS2")
+    t_half_h, tip_limit, variant = _tip_variant(case, lcs, ref_fam, fail, base.radius_m)
+    ref = _reference(measured, ref_fam, fail.hours, t_half_h, tip_limit, say)
+    lived = _lives(measured, variant, life_budget_s, (chosen_rung, case_default, ref_fam[-1].rung), say)
+    points = tuple(replace(p, note="; ".join(x for x in (p.note, _excluded(case, p.rung)) if x)) for p in lived)
+    res = StudyResult(
+        points=points,
+        reference=ref,
+        chosen=chosen_rung,
+        case_default=case_default,
+        target=target,
+        front=(),
+        seconds=0.0,
+        quick=quick,
+        meta={"governing_criterion": base.governing_criterion, "failure_hours": fail.hours},
+    )
+    # a model the tool refuses, or one outside its validity, is measured and drawn but is no choice
+    errs = [math.inf if _excluded(case, p.rung) else res.errors(p)["error"] for p in points]
+    return replace(
+        res, front=tuple(pareto_front([p.wall_s for p in points], errs)), seconds=time.perf_counter() - t_all
+    )
+
+
+def worn_state(case: Case, say) -> tuple[LifePrediction, Snapshot]:
+    """The case's life as it is and its state at failure, the state the study measures; refused at once
+    for a flight that does not wear, fails when new or never fails."""
     check_wears(case)
     base = predict_life(case)
     if base.life_hours is None or base.life_hours <= 0.0:
@@ -263,89 +305,30 @@ def run_study(
             f"study of {case.source or 'the case'}: {why}; allowed a case whose flight wears to a "
             "failure after a positive time (the study measures that worn state)"
         )
-    i_fail = base.failure_index()
-    fail = base.history[i_fail]
-    r = base.radius_m
+    fail = base.history[base.failure_index()]
     say(
         f"worn state at failure: {fail.hours:,.1f} h ({base.governing_criterion}), t_min "
         f"{fail.min_thickness_m * 1e3:.2f} mm"
     )
-    lcs = load_cases(case)
-    chosen = select(case, target).choice
-    chosen_rung = rung_of(chosen)
-    case_default = rung_of(ModelChoice.from_case(case))
-    rungs = ladder(quick)
-    for extra in (chosen_rung, case_default):
-        if extra not in rungs:
-            rungs.append(extra)
-    points = []
-    for rung in rungs:
-        p = _measure(case, lcs, rung, r, fail.thickness_m, repeats)
-        say(
-            f"{rung.label:28s} {p.dofs:7d} DOFs {p.wall_s * 1e3:9.1f} ms  weld {p.weld_stress_pa / 1e6:.5f} MPa  "
-            f"tip {p.tip_deflection_m * 1e6:.5f} um"
-        )
-        points.append(p)
-
-    ref_fam, weld_ref, p_weld, tip_ref, p_tip, spread = _reference(points, say)
-    t_half_h, tip_limit, variant = _tip_variant(case, lcs, ref_fam, fail, r)
-    out = _lives(points, variant, life_budget_s, (chosen_rung, case_default, ref_fam[-1].rung), say)
-    points = [
-        Point(**{**p.__dict__, "note": "; ".join(x for x in (p.note, _excluded(case, p.rung)) if x)}) for p in out
-    ]
-    ref = Reference(
-        weld_stress_pa=weld_ref,
-        tip_deflection_m=tip_ref,
-        order_weld=p_weld,
-        order_tip=p_tip,
-        extrapolated={"weld": weld_ref != ref_fam[-1].weld_stress_pa, "tip": tip_ref != ref_fam[-1].tip_deflection_m},
-        family=f"sector HexS2, levels {[p.rung.mesh for p in ref_fam]}",
-        spread=spread,
-        life_h=fail.hours,
-        life_tip_h=t_half_h,
-        tip_limit_m=tip_limit,
-        state_hours=fail.hours,
-    )
-    res = StudyResult(
-        points=tuple(points),
-        reference=ref,
-        chosen=chosen_rung,
-        case_default=case_default,
-        target=target,
-        front=(),
-        seconds=0.0,
-        quick=quick,
-    )
-    # a model the tool refuses, or one outside its validity, is measured and drawn but is no choice
-    errs = [math.inf if _excluded(case, p.rung) else res.errors(p)["error"] for p in points]
-    front = tuple(pareto_front([p.wall_s for p in points], errs))
-    return StudyResult(
-        points=tuple(points),
-        reference=ref,
-        chosen=chosen_rung,
-        case_default=case_default,
-        target=target,
-        front=front,
-        seconds=time.perf_counter() - t_all,
-        quick=quick,
-        meta={"governing_criterion": base.governing_criterion, "failure_hours": fail.hours},
-    )
+    return base, fail
 
 
-def _reference(points, say):
-    """Richardson on the reference family (sector HexS2), the other families' extrapolations as the spread:
-    (the family, weld reference and order, tip reference and order, spread)."""
+def _family(points: list[Point], element: str) -> list[Point]:
+    """The sector rungs of ``element``, coarse to fine."""
+    seq = [p for p in points if p.rung.model == "sector" and p.rung.element == element]
+    return sorted(seq, key=lambda p: p.rung.radial_elements)
 
-    def family(el):
-        seq = [p for p in points if p.rung.model == "sector" and p.rung.element == el]
-        return sorted(seq, key=lambda p: p.rung.radial_elements)
 
-    ref_fam = family("HexS2")
+def _reference(
+    points: list[Point], ref_fam: list[Point], failure_hours: float, t_half_h: float, tip_limit_m: float, say
+) -> Reference:
+    """Richardson on the reference family (sector HexS2), the other families' extrapolations as the spread,
+    and the tip-governed variant's trip (half the life) and limit."""
     weld_ref, p_weld, _ = richardson([p.weld_stress_pa for p in ref_fam])
     tip_ref, p_tip, _ = richardson([p.tip_deflection_m for p in ref_fam])
     spread = {}
     for el in ("Hex2", "TetP2"):
-        fam = family(el)
+        fam = _family(points, el)
         w, pw, _ = richardson([p.weld_stress_pa for p in fam])
         t, pt, _ = richardson([p.tip_deflection_m for p in fam])
         spread[el] = {"weld": w / weld_ref - 1.0, "tip": t / tip_ref - 1.0, "order_weld": pw, "order_tip": pt}
@@ -354,8 +337,19 @@ def _reference(points, say):
         f"reference: weld {weld_ref / 1e6:.6f} MPa (order {p_weld:.2f}), tip {tip_ref * 1e6:.6f} um "
         f"(order {p_tip:.2f}); other families' extrapolations against it: {spread_text}"
     )
-
-    return ref_fam, weld_ref, p_weld, tip_ref, p_tip, spread
+    return Reference(
+        weld_stress_pa=weld_ref,
+        tip_deflection_m=tip_ref,
+        order_weld=p_weld,
+        order_tip=p_tip,
+        extrapolated={"weld": weld_ref != ref_fam[-1].weld_stress_pa, "tip": tip_ref != ref_fam[-1].tip_deflection_m},
+        family=f"sector HexS2, levels {[p.rung.mesh for p in ref_fam]}",
+        spread=spread,
+        life_h=failure_hours,
+        life_tip_h=t_half_h,
+        tip_limit_m=tip_limit_m,
+        state_hours=failure_hours,
+    )
 
 
 def _tip_variant(case, lcs, ref_fam, fail, r):
@@ -382,128 +376,9 @@ def _lives(points, variant, life_budget_s: float, always, say) -> list:
     for p in points:
         est = p.wall_cold_s + 30 * p.wall_s  # about 30 evaluations per life run
         if est > life_budget_s and p.rung not in always:
-            out.append(
-                Point(**{**p.__dict__, "note": f"life not run (about {est:.0f} s > budget {life_budget_s:g} s)"})
-            )
+            out.append(replace(p, note=f"life not run (about {est:.0f} s > budget {life_budget_s:g} s)"))
             continue
         lh, lt, lw = _life(variant, p.rung)
-        out.append(Point(**{**p.__dict__, "life_h": lh, "life_tip_h": lt, "life_wall_s": lw}))
+        out.append(replace(p, life_h=lh, life_tip_h=lt, life_wall_s=lw))
         say(f"  life {p.rung.label:24s} {lh:10.2f} h, tip-governed {lt:10.2f} h ({lw:.1f} s)")
     return out
-
-
-# ---------------------------------------------------------------- outputs
-def write_csv(res: StudyResult, path: Path) -> None:
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS)
-        w.writeheader()
-        for row in res.rows():
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
-
-
-def summary(res: StudyResult) -> dict:
-    ref = res.reference
-    rows = res.rows()
-    chosen = next(r for r in rows if r["chosen"])
-    return {
-        "reference": ref.__dict__,
-        "target": res.target,
-        "chosen": res.chosen.label,
-        "chosen_error": chosen["error"],
-        "chosen_wall_s": chosen["wall_s"],
-        "chosen_on_front": chosen["on_front"],
-        "case_default": res.case_default.label,
-        "front": [res.points[i].rung.label for i in res.front],
-        "seconds": res.seconds,
-        "quick": res.quick,
-        **res.meta,
-    }
-
-
-MARKERS = {"plate": "s", "sector": "o", "turn": "D", "turns": "^"}
-COLOURS = {"HexS2": "tab:blue", "Hex2": "tab:orange", "TetP2": "tab:green", "TetP1": "tab:red", "": "k"}
-FLOOR = 1e-6
-
-
-def plot(res: StudyResult, path: Path) -> None:
-    plt = pyplot()
-    rows = res.rows()
-    fig, axes = plt.subplots(1, 2, figsize=(13, 6.5))
-    ax = axes[0]
-    for row, p in zip(rows, res.points):
-        out = "not a choice" in p.note
-        ax.loglog(
-            max(p.wall_s, 1e-5),
-            max(row["error"], FLOOR),
-            MARKERS[p.rung.model],
-            color=COLOURS[p.rung.element],
-            ms=6,
-            alpha=0.85,
-            mfc="none" if out else None,
-        )
-    fr = [res.points[i] for i in res.front]
-    ax.loglog(
-        [max(p.wall_s, 1e-5) for p in fr],
-        [max(rows[i]["error"], FLOOR) for i in res.front],
-        "k-",
-        lw=1.2,
-        label="Pareto front",
-    )
-    ch = next(i for i, p in enumerate(res.points) if p.rung == res.chosen)
-    ax.loglog(
-        max(res.points[ch].wall_s, 1e-5),
-        max(rows[ch]["error"], FLOOR),
-        "*",
-        ms=20,
-        mfc="none",
-        mec="k",
-        mew=1.5,
-        label=f"automatic choice at target {res.target:g}: {res.chosen.label}",
-    )
-    de = next(i for i, p in enumerate(res.points) if p.rung == res.case_default)
-    ax.loglog(
-        max(res.points[de].wall_s, 1e-5),
-        max(rows[de]["error"], FLOOR),
-        "P",
-        ms=13,
-        mfc="none",
-        mec="0.4",
-        label=f"case's fem.* model: {res.case_default.label}",
-    )
-    ax.axhline(res.target, color="0.5", ls="--", lw=0.8)
-    ax.set_xlabel("wall time per evaluation (s, all load cases, topology cached)")
-    ax.set_ylabel("relative error, max(weld stress, tip deflection)")
-    ax.set_title(f"structure on the worn flight at {res.reference.state_hours:,.0f} h")
-    for el, c in COLOURS.items():
-        if el:
-            ax.plot([], [], "o", color=c, label=el)
-    for m, mk in MARKERS.items():
-        ax.plot([], [], mk, color="0.5", label=m if m != "turns" else "open turns")
-    ax.plot([], [], "o", color="0.5", mfc="none", label="hollow: not a choice (refused, or outside validity)")
-    handles, labels = ax.get_legend_handles_labels()
-    ax.grid(True, which="both", alpha=0.3)
-    ax = axes[1]
-    for row, p in zip(rows, res.points):
-        e = row["life_tip_error"]
-        if math.isfinite(p.life_wall_s) and math.isfinite(e):
-            ax.loglog(p.life_wall_s, max(e, FLOOR), MARKERS[p.rung.model], color=COLOURS[p.rung.element], ms=6)
-        elif math.isfinite(p.life_wall_s):
-            ax.loglog(p.life_wall_s, 1.0, "x", color=COLOURS[p.rung.element], ms=6)
-    if math.isfinite(res.points[ch].life_wall_s) and math.isfinite(rows[ch]["life_tip_error"]):
-        ax.loglog(
-            res.points[ch].life_wall_s, max(rows[ch]["life_tip_error"], FLOOR), "*", ms=20, mfc="none", mec="k", mew=1.5
-        )
-    ax.set_xlabel("wall time of the life run (s)")
-    ax.set_ylabel("relative error of the predicted life")
-    ax.set_title("life, tip-deflection-governed variant (x at 1: never trips)")
-    ax.grid(True, which="both", alpha=0.3)
-    fig.suptitle(
-        f"flightlife model ladder study ({'quick' if res.quick else 'full'}); reference "
-        f"{res.reference.family}, Richardson order weld {res.reference.order_weld:.2f}, "
-        f"tip {res.reference.order_tip:.2f}",
-        fontsize=9,
-    )
-    fig.legend(handles, labels, loc="lower center", ncol=6, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0.0, 0.1, 1.0, 0.96))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -44,81 +44,8 @@ from ..input import adapters
 from ..input.errors import CaseError
 from ..input.loader import Case
 from . import registry
-from .models import ModelChoice, load_cases, make_model, sector_elements
-
-#: Cross-section levels, coarse to fine: (radial elements, element layers through the thickness).
-LEVELS: tuple[tuple[int, int], ...] = ((5, 1), (10, 2), (20, 4), (40, 8), (80, 16))
-
-#: Element names in the study; TetP1 is run through fem's study-only entry (it locks).
-ELEMENT_NAMES = ("HexS2", "Hex2", "TetP2", "TetP1")
-
-
-@dataclass(frozen=True)
-class Rung:
-    """One point of the ladder."""
-
-    model: str  # "plate", "sector", "turn" or "turns"
-    element: str = "HexS2"  # one of ELEMENT_NAMES ("" for the plate)
-    radial_elements: int = 10
-    thickness_layers: int = 2
-    turns: int = 1
-
-    @property
-    def mesh(self) -> str:
-        return "" if self.model == "plate" else f"{self.radial_elements}x{self.thickness_layers}"
-
-    @property
-    def model_label(self) -> str:
-        return f"turns:{self.turns}" if self.model == "turns" else self.model
-
-    @property
-    def label(self) -> str:
-        if self.model == "plate":
-            return "plate"
-        return f"{self.model_label} {self.element} {self.mesh}"
-
-    def finer(self) -> Rung:
-        """The same model on the mesh refined by 2 (h/2) radially and through the thickness."""
-        return replace(self, radial_elements=2 * self.radial_elements, thickness_layers=2 * self.thickness_layers)
-
-    def as_sector(self) -> Rung:
-        return replace(self, model="sector", turns=1)
-
-    def choice(self, case: Case) -> ModelChoice:
-        """The ``ModelChoice`` of this rung for ``case`` (grading and sector angle from the case)."""
-        from fem.elements import STUDY_TETP1
-
-        element = STUDY_TETP1 if self.element == "TetP1" else (self.element or "HexS2")
-        if self.model == "plate":
-            return ModelChoice(name="plate", element=element)
-        g = case["mesh.radial_grading"] ** (10.0 / self.radial_elements)
-        return ModelChoice(
-            name=self.model,
-            element=element,
-            turns=self.turns,
-            sector_deg=case["fem.sector_deg"],
-            radial_elements=self.radial_elements,
-            thickness_layers=self.thickness_layers,
-            radial_grading=g,
-            circumferential_elements=sector_elements(case) if self.model == "sector" else None,
-        )
-
-
-def rung_of(choice: ModelChoice) -> Rung:
-    """The rung of a ``ModelChoice`` (inverse of :meth:`Rung.choice`, up to the grading)."""
-    from fem.elements import STUDY_TETP1
-
-    element = "TetP1" if choice.element == STUDY_TETP1 else choice.element
-    if choice.name == "plate":
-        return Rung("plate", "")
-    return Rung(
-        choice.name,
-        element,
-        choice.radial_elements,
-        choice.thickness_layers,
-        choice.turns if choice.name == "turns" else 1,
-    )
-
+from .ladder import LADDER, TURN_LEVELS, Rung, rung_of
+from .models import ModelChoice, load_cases, make_model
 
 #: Order assumed in the two-level estimate (observed on the LX-200 flight: 1.6-2.1 on 5x1..40x8, 1.4 finer).
 ASSUMED_ORDER = 1.5
@@ -126,18 +53,6 @@ ASSUMED_ORDER = 1.5
 RICHARDSON_FACTOR = 2.0**ASSUMED_ORDER / (2.0**ASSUMED_ORDER - 1.0)
 #: Quantities the estimate (and the target) is about.
 QUANTITIES = ("weld_stress_pa", "tip_deflection_m")
-
-#: The sector ladder, cheapest first: the Pareto front of the ladder study (docs/study.md,
-#: bench/bench_study.py). TetP2 on the split-hex mesh was the cheapest element at every
-#: accuracy on this flight (fewer quadrature points than the 27-point hexahedra).
-LADDER: tuple[Rung, ...] = (
-    Rung("sector", "TetP2", 5, 1),
-    Rung("sector", "TetP2", 10, 2),
-    Rung("sector", "TetP2", 20, 4),
-    Rung("sector", "TetP2", 40, 8),
-)
-#: Open-turn and full-turn ladders (their cross-sections; circumferential 3 degrees per element).
-TURN_LEVELS = ((5, 1), (10, 2), (20, 4))
 
 
 @dataclass(frozen=True)
@@ -340,15 +255,13 @@ def select(case: Case, target: float | None = None) -> Estimate:
         raise CaseError("accuracy.target = None: select() needs a target, allowed (0, 0.5]")
     ev = _Evaluator(case)
     rungs, why = candidates(case)
-    best = None
-    for rung in rungs:
+    for rung in rungs:  # never empty (candidates)
         est = estimate(case, rung.choice(case), target, _ev=ev, reason=why)
-        best = est
         if est.relative_error <= target:
             break
     else:
-        best = replace(best, reason=why + f"; no rung met the target {target:g}: the finest is used")
-    return replace(best, seconds=time.perf_counter() - t0)
+        est = replace(est, reason=why + f"; no rung met the target {target:g}: the finest is used")
+    return replace(est, seconds=time.perf_counter() - t0)
 
 
 #: Criteria whose demand is a structural result, and the quantity of the estimate behind it.
@@ -384,7 +297,7 @@ def life_error(pred, est: Estimate) -> float | None:
 
 
 # ---------------------------------------------------------------- moved
-#: Names that moved to the scenes (issue 21): the per-scene model choice is each scene's own.
+#: Names that moved (issue 21): the per-scene model choice to each scene, the ladder to its own module.
 MOVED = {
     "choose_scene": "cases.scenes.choose_scene",
     "select_jam": "cases.scenes.jam.select_jam",
@@ -392,12 +305,12 @@ MOVED = {
     "JAM_REASON": "cases.scenes.jam.JAM_REASON",
     "JAM_QUANTITIES": "cases.scenes.jam.JAM_QUANTITIES",
     "SCENES": "cases.scenes.names()",
+    "LEVELS": "cases.scenes.ladder.LEVELS",
+    "ELEMENT_NAMES": "cases.scenes.ladder.ELEMENT_NAMES",
 }
 
 
 def __getattr__(name: str):
     if name in MOVED:
-        raise AttributeError(
-            f"cases.scenes.selection.{name} moved to {MOVED[name]} (issue 21: each scene chooses its model)"
-        )
+        raise AttributeError(f"cases.scenes.selection.{name} moved to {MOVED[name]} (issue 21)")
     raise AttributeError(f"module 'cases.scenes.selection' has no attribute {name!r}")
