@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import TYPE_CHECKING, Protocol, cast
 
 #: subcommand -> module under cases.commands. Add one line per command.
 COMMANDS: dict[str, str] = {
@@ -26,16 +27,32 @@ COMMANDS: dict[str, str] = {
 }
 
 
-def _available(only: str | None = None) -> dict[str, object]:
+class Command(Protocol):
+    """What a module under ``cases.commands`` offers (CONTRIBUTING.md, "A command")."""
+
+    HELP: str
+
+    def add_arguments(self, parser: argparse.ArgumentParser) -> None: ...
+
+    def run(self, args: argparse.Namespace) -> int: ...
+
+
+if TYPE_CHECKING:  # mypy checks every command module against the protocol; a run imports only its own
+    from .commands import cache, calibrate, life, mesh, stress, study, sweep, wear
+
+    _CHECKED: tuple[Command, ...] = (wear, calibrate, mesh, stress, life, sweep, study, cache)
+
+
+def _available(only: str | None = None) -> dict[str, Command]:
     """The command modules: just ``only``'s when it names one (a run imports nothing of the
     others: the sweep command's sqlite3 and multiprocessing stay out of ``flightlife life``), else
     all of them (for --help)."""
     names = [only] if only in COMMANDS else list(COMMANDS)
-    mods = {}
+    mods: dict[str, Command] = {}
     for name in names:
         modname = COMMANDS[name]
-        try:
-            mods[name] = importlib.import_module(f"cases.commands.{modname}")
+        try:  # cast: the module meets the protocol (checked above)
+            mods[name] = cast(Command, importlib.import_module(f"cases.commands.{modname}"))
         except ModuleNotFoundError as exc:
             if exc.name != f"cases.commands.{modname}":
                 raise

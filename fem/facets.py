@@ -43,10 +43,10 @@ class FacetReference:
     n_ref: np.ndarray  # outward reference normal of each facet in its parent (dim, nf)
     phi: np.ndarray  # parent basis values at Y (nb, nf, nq): mapping-independent for H1
     element_dofs: np.ndarray  # (nb, nf)
-    nodes: np.ndarray = None  # vertices of each parent (nv, nf)
-    geo_n: np.ndarray = None  # the parent's geometric (vertex) basis values at Y (nv, nf, nq)
-    geo_dn: np.ndarray = None  # and their reference gradients (nv, dim, nf, nq)
-    area_ratio: np.ndarray = None  # facet-reference to parent-reference face area (nf, nq): Nanson's formula
+    nodes: np.ndarray  # vertices of each parent (nv, nf)
+    geo_n: np.ndarray  # the parent's geometric (vertex) basis values at Y (nv, nf, nq)
+    geo_dn: np.ndarray  # and their reference gradients (nv, dim, nf, nq)
+    area_ratio: np.ndarray  # facet-reference to parent-reference face area (nf, nq): Nanson's formula
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,8 +148,8 @@ def _exact_reference_points(mesh, find: np.ndarray, tind: np.ndarray, x_ref: np.
     loc = np.argmax(par[None, :, :] == nodes_f[:, None, :], axis=1)  # (nvf, nf) local vertex
     xi = mesh.elem().doflocs[loc]  # (nvf, nf, dim)
     bel = ElementQuad1() if nodes_f.shape[0] == 4 else ElementTriP1()
-    n, dn = zip(*(bel.lbasis(x_ref, k) for k in range(nodes_f.shape[0])))
-    n, dn = np.stack(n), np.stack(dn)  # (nvf, nq), (nvf, 2, nq)
+    ns, dns = zip(*(bel.lbasis(x_ref, k) for k in range(nodes_f.shape[0])))
+    n, dn = np.stack(ns), np.stack(dns)  # (nvf, nq), (nvf, 2, nq)
     y = np.einsum("kfd,kq->dfq", xi, n)
     ds = np.einsum("kfd,kq->dfq", xi, dn[:, 0])
     dt = np.einsum("kfd,kq->dfq", xi, dn[:, 1])

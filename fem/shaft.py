@@ -121,9 +121,11 @@ def applied_moment(basis, topo: Topology, f: np.ndarray) -> np.ndarray:
     """The moment of the load vector about the origin, sum_d x_d x f_d (3,), over the loaded DOFs only
     (a contact patch loads a few dozen of the turn's 3,584), each located in one of its elements
     (``Topology.dof_owner``, :func:`dof_points`)."""
+    owner = topo.dof_owner
+    assert owner is not None, "a topology built by fem.analysis has its DOFs' owners"
     f3 = f.reshape(-1, 3)
     d = np.unique(np.flatnonzero(f) // 3)
-    x = dof_points(basis, topo.dof_owner[0, d], topo.dof_owner[1, d])
+    x = dof_points(basis, owner[0, d], owner[1, d])
     return np.cross(x.T, f3[d]).sum(axis=0)
 
 

@@ -99,8 +99,8 @@ def _sum_of_products(z: np.ndarray, c, terms: int) -> np.ndarray:
         return np.cumprod(c(k) * z, axis=0).sum(axis=0)
     term = np.ones_like(z)
     total = np.zeros_like(z)
-    for k in range(1, terms + 1):
-        term = term * (c(float(k)) * z)
+    for j in range(1, terms + 1):
+        term = term * (c(float(j)) * z)
         total += term
     return total
 

@@ -22,8 +22,14 @@ the tolerance, in at most a few more evaluations (equal on the life loop's nearl
 
 from __future__ import annotations
 
+from collections.abc import Callable
 
-def bracketed_root(f, a: float, b: float, xtol: float, rtol: float = 0.0, max_iter: int = 200) -> float:
+_Pair = tuple[float, float]  # (x, f(x))
+
+
+def bracketed_root(
+    f: Callable[[float], float], a: float, b: float, xtol: float, rtol: float = 0.0, max_iter: int = 200
+) -> float:
     """A root of ``f`` in [a, b], where f(a) and f(b) have opposite signs (or one is 0).
 
     Returns the end with the smaller |f| of a bracket at most ``xtol + rtol |x|`` wide, or a
@@ -41,7 +47,7 @@ def bracketed_root(f, a: float, b: float, xtol: float, rtol: float = 0.0, max_it
     return _solve(lambda x: sign * f(x), a, b, sign * fa, sign * fb, xtol, rtol, max_iter)
 
 
-def _inverse_quadratic(p0, p1, p2):
+def _inverse_quadratic(p0: _Pair, p1: _Pair, p2: _Pair) -> float | None:
     """x where the quadratic in f through three (x, f) points is 0 (None if two f are equal)."""
     (x0, f0), (x1, f1), (x2, f2) = p0, p1, p2
     if f0 == f1 or f0 == f2 or f1 == f2:
@@ -53,16 +59,17 @@ def _inverse_quadratic(p0, p1, p2):
     )
 
 
-def _solve(f, lo: float, hi: float, flo: float, fhi: float, xtol: float, rtol: float, max_iter: int) -> float:
+def _solve(
+    f: Callable[[float], float], lo: float, hi: float, flo: float, fhi: float, xtol: float, rtol: float, max_iter: int
+) -> float:
     ends = [(lo, flo), (hi, fhi)]  # the true values at the ends (flo, fhi are Illinois-scaled)
-    dropped = None  # the end replaced last
+    dropped: _Pair | None = None  # the end replaced last
     side = 0  # -1: lo moved last, +1: hi moved last
     x = lo
     for _ in range(max_iter):
         tol = xtol + rtol * max(abs(lo), abs(hi))
-        x = _inverse_quadratic(ends[0], ends[1], dropped) if dropped is not None else None
-        if x is None or not lo < x < hi:
-            x = (lo * fhi - hi * flo) / (fhi - flo)
+        guess = _inverse_quadratic(ends[0], ends[1], dropped) if dropped is not None else None
+        x = guess if guess is not None and lo < guess < hi else (lo * fhi - hi * flo) / (fhi - flo)
         if side:
             last, other = (lo, hi) if side < 0 else (hi, lo)
             if abs(x - last) < 0.5 * tol:  # past the root by half the tolerance: the bracket closes

@@ -35,7 +35,7 @@ positive opposite to the flight's motion; docs/architecture.md):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -251,10 +251,7 @@ def bulk_motion(
     r = _check_r(r_m, flight)
     w = op.omega_rad_per_s
     alpha = helix_angle(r, flight, kin)
-    extra = {}
-    if kin.pressure == "balance":
-        b = balanced_bulk(flight, bulk, op, kin, g)
-        extra = dict(pressure_model="balance", support_factor=b.support_factor, static_friction=b.static_friction)
+    balance = balanced_bulk(flight, bulk, op, kin, g) if kin.pressure == "balance" else None
     if kin.bulk_rotation == "particle":
         surface = w
         ring = math.nan
@@ -273,7 +270,7 @@ def bulk_motion(
     regime = np.where(empty, EMPTY, np.where(vs > 0.0, SLIDING, STATIC))
     sigma = fluctuation_speed(flight, bulk, w) if kin.fluctuation == "shear" else 0.0
     archard = np.where(empty, 0.0, mean_slip_speed(vs, sigma)) if sigma > 0.0 else vs
-    return BulkMotion(
+    motion = BulkMotion(
         r_m=r,
         fill_height_m=k,
         helix_angle_rad=alpha,
@@ -284,7 +281,11 @@ def bulk_motion(
         ring_omega_rad_per_s=ring,
         fluctuation_speed_m_per_s=sigma,
         archard_speed_m_per_s=archard,
-        **extra,
+    )
+    if balance is None:
+        return motion
+    return replace(
+        motion, pressure_model="balance", support_factor=balance.support_factor, static_friction=balance.static_friction
     )
 
 

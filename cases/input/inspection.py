@@ -106,10 +106,10 @@ def read_inspections(path: str | Path, case: Case) -> tuple[Inspection, ...]:
         raise CaseError(f"{label}: rows = 0: allowed at least 1 reading")
 
     def num(i: int, col: str) -> float:
-        raw = rows[i].get(col)
+        raw = rows[i].get(col)  # None: a row shorter than the header
         try:
-            v = float(raw)
-        except (TypeError, ValueError):
+            v = math.nan if raw is None else float(raw)
+        except ValueError:
             v = math.nan
         if not math.isfinite(v):
             raise CaseError(f"{label} row {i + 1}: {col} = {raw!r}: allowed a finite number")
@@ -196,12 +196,12 @@ def _campaigns(label: str, p: Path, r, t, hours, dates) -> list[Inspection]:
         out.append(
             Inspection(radius_m=r[order], thickness_m=t[order], operating_hours=float(h), source=str(p), date=ds.pop())
         )
-    dated = [i for i in out if i.date is not None]
-    for a, b in zip(dated, dated[1:]):
-        if b.date <= a.date:
+    dated = [(i.date, i.operating_hours) for i in out if i.date is not None]
+    for (date_a, hours_a), (date_b, hours_b) in zip(dated, dated[1:]):
+        if date_b <= date_a:
             raise CaseError(
-                f"{label}: {DATE_COLUMN} = {b.date} at {b.operating_hours:g} h: allowed after "
-                f"{a.date} (the {a.operating_hours:g} h inspection; dates go forward with the hours)"
+                f"{label}: {DATE_COLUMN} = {date_b} at {hours_b:g} h: allowed after "
+                f"{date_a} (the {hours_a:g} h inspection; dates go forward with the hours)"
             )
     return out
 
