@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .plotting import colormap, figure
+from .plotting import colormap, drawn, figure
 
 #: The six faces of a VTK hexahedron (corner order) and the four of a tetrahedron.
 HEX_FACES = np.array([[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]])
@@ -118,6 +118,7 @@ def painted(
     return flat, rgba[order]
 
 
+@drawn
 def render_flight(
     view, path: Path, title: str, shaft_radius_m: float | None = None, scalars: str = "von_mises"
 ) -> None:

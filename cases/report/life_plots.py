@@ -17,12 +17,13 @@ import numpy as np
 
 from .. import scenes
 from .history import solved_rows
-from .plotting import colormap, figure
+from .plotting import colormap, drawn, figure
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..life import LifePrediction
 
 
+@drawn
 def plot_thickness(pred: LifePrediction, path: Path) -> None:
     """Thickness profile t(r) at a dozen times from the start to the life, the last at the life
     itself (the governing trip); nothing after it (the plant's question ends there)."""
@@ -66,6 +67,7 @@ def plot_thickness(pred: LifePrediction, path: Path) -> None:
     fig.savefig(path, dpi=120)
 
 
+@drawn
 def plot_margins(pred: LifePrediction, path: Path, scene: str | None = None, yield_pa: float | None = None) -> None:
     """The scene's stresses and deflection and its criteria's margins over time, with the trip times
     (``scene``: a registered scene's name; the scene draws its own demands, ``Scene.plot_demands``, at the

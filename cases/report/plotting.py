@@ -8,7 +8,14 @@ plots use it."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import wraps
 from typing import Any
+
+#: rcParams every plot of :func:`figure` is drawn under: a title at the top of its axes (``axes.titley``
+#: set, so matplotlib does not measure every tick label of the axes and their twins to lift it above
+#: top ticks, which these plots have none of).
+RC = {"axes.titley": 1.0}
 
 
 def pyplot():
@@ -27,6 +34,19 @@ def figure(figsize: tuple[float, float], **kw) -> Any:
     from matplotlib.figure import Figure
 
     return Figure(figsize=figsize, **kw)
+
+
+def drawn(plot: Callable) -> Callable:
+    """``plot`` (a function that builds and saves a :func:`figure`) run under :data:`RC`."""
+
+    @wraps(plot)
+    def under_rc(*args, **kwargs):
+        import matplotlib
+
+        with matplotlib.rc_context(RC):
+            return plot(*args, **kwargs)
+
+    return under_rc
 
 
 def preload() -> None:

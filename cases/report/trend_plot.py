@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..input import adapters
-from .plotting import colormap, figure
+from .plotting import colormap, drawn, figure
 
 Z90 = 1.6448536269514722
 MAX_CURVES = 8
@@ -45,6 +45,7 @@ def _until_limit(h: np.ndarray, t: np.ndarray, limit: float) -> tuple[np.ndarray
     return np.append(h[:k], h[k - 1] + f * (h[k] - h[k - 1])), np.append(t[:k], limit)
 
 
+@drawn
 def plot_trend(pred, path: Path, case, inspections: Sequence = (), plan: dict | None = None) -> None:
     """``trend.png`` (module doc). ``case``: the case the run used (the fitted rate after inspections)."""
     frac = pred.limits.get("min_thickness_fraction") or 0.5
