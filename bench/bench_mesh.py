@@ -18,6 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from mesh import FlightGeometry, ThicknessProfile, build_flight, morph
+from mesh.geometry import axial_height_m
 
 GEOM = FlightGeometry(0.02, 0.10, 0.15)
 NEW = ThicknessProfile.constant(0.008)
@@ -106,8 +107,10 @@ def bench_workers(n: int, workers: int) -> None:
 
 
 def _ref_z(seed: int) -> float:
+    """The highest node: the carrying face over the shaft at the sector's end, the sheet (8 mm) normal
+    to the face (the default basis) read axially (``mesh.geometry.axial_height_m``)."""
     h = 0.10 + 0.001 * (seed % 100)
-    return h * math.radians(2.0) / (2 * math.pi) + 0.008
+    return h * math.radians(2.0) / (2 * math.pi) + float(axial_height_m(0.02, 0.008, h))
 
 
 def main() -> None:
