@@ -3,11 +3,14 @@
 # moves one (the brief: "regenerate every committed figure and table and state the before and
 # after"). Run from the repository root after `pip install -e .`; about 10 minutes on 2 cores
 # (the full model-ladder study is most of it). Writes:
-#   docs/img/lx200_{thickness,margins,flight_3d}.png    default life, all outputs
+#   docs/img/lx200_{thickness,margins,flight_3d}.png    the main job (flightlife life cases/lx200.toml)
+#   out/regen/README-main-job.txt                        the README's first paragraph: the main job's time
+#                                                        as a multiple of the import floor and its solves
 #   docs/img/design_check_{life_map,pareto}.png          cases/sweep_design_check.toml
 #   docs/img/design_check.png, out/regen/design_check.txt  its design check: chart and answer (README)
 #   docs/study/{study.csv,study.json,study.png}          the model-ladder study
-#   out/regen/README-default-life.txt                    the README's "default case's life" block
+#   out/regen/README-default-life.txt                    the README's "default case's life" block: what the
+#                                                        main job prints
 # and prints the text blocks the README quotes, to paste where it shows them.
 # --skip-study leaves docs/study as it is (the study takes most of the time).
 set -euo pipefail
@@ -17,13 +20,17 @@ rm -rf "$work"
 mkdir -p "$work" docs/img docs/study
 fl() { python -m cases.cli "$@"; }
 
-echo "== default life (all outputs)" >&2
-fl life cases/lx200.toml --out "$work/lx200" -q
-cp "$work/lx200/thickness.png" docs/img/lx200_thickness.png
-cp "$work/lx200/margins.png" docs/img/lx200_margins.png
-cp "$work/lx200/flight_3d.png" docs/img/lx200_flight_3d.png
-{ echo '$ flightlife life cases/lx200.toml --no-output'; fl life cases/lx200.toml --no-output; } \
+echo "== the main job, as a newcomer runs it (every output, into out/lx200/ of its own folder)" >&2
+root=$PWD
+mkdir -p "$work/newcomer"
+{ echo '$ flightlife life cases/lx200.toml'; (cd "$work/newcomer" && python -m cases.cli life "$root/cases/lx200.toml" -q); } \
     > "$work/README-default-life.txt"
+cp "$work/newcomer/out/lx200/thickness.png" docs/img/lx200_thickness.png
+cp "$work/newcomer/out/lx200/margins.png" docs/img/lx200_margins.png
+cp "$work/newcomer/out/lx200/flight_3d.png" docs/img/lx200_flight_3d.png
+echo "== the main job's time against the import floor and its solves (the README's first paragraph)" >&2
+python bench/bench_main_job.py --rounds 5 --readme > "$work/main-job.jsonl"
+tail -n 1 "$work/main-job.jsonl" > "$work/README-main-job.txt"
 
 echo "== inspection restart" >&2
 fl life cases/lx200.toml --inspection cases/lx200_inspection.csv --no-output > "$work/inspection.txt"
@@ -45,7 +52,7 @@ if [ "${1:-}" != "--skip-study" ]; then
     cp "$work/study/study.csv" "$work/study/study.json" "$work/study/study.png" docs/study/
 fi
 
-for f in README-default-life inspection calibration design_check; do
+for f in README-main-job README-default-life inspection calibration design_check; do
     echo "---- $work/$f.txt"
     cat "$work/$f.txt"
 done
