@@ -35,6 +35,37 @@ sys.path.insert(0, str(ROOT))
 K_ONLY = '[uncertainty]\n"wear.coefficient" = { dist = "lognormal", median = 3.685e-4, factor_95 = 3.0 }\n'
 
 
+def import_floor() -> float:
+    """The bare imports' wall time, fastest of three fresh processes (the floor every ratio is to)."""
+    import subprocess
+
+    best = float("inf")
+    for _ in range(3):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "import numpy, scipy.sparse, skfem"], check=True)
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def verify(case, dist, a, out_dir: Path) -> dict:
+    """The full life of every sample of A (lives='every', no Saltelli design): the quantiles' relative error."""
+    import numpy as np
+
+    from cases.sweep import Backend
+    from cases.uncertainty.run import run_samples
+
+    t0 = time.perf_counter()
+    out = run_samples(case, dist.design.keys, dist.design.a, out_dir, backend=Backend(a.executor, workers=a.workers),
+                      runner=a.runner)
+    full = np.array([r["life_hours"] for r in out["rows"]], dtype=float)
+    got = dist.lives()
+    err = {f"P{round(100 * p)}_rel_error": abs(float(np.quantile(got, p, method="inverted_cdf"))
+                                               / float(np.quantile(full, p, method="inverted_cdf")) - 1.0)
+           for p in (0.05, 0.5, 0.95)}
+    return {"verify_lives_run": out["run"], "verify_wall_s": round(time.perf_counter() - t0, 2),
+            "verify_max_life_rel_error": float(np.max(np.abs(got / full - 1.0))), **err}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default=str(ROOT / "cases" / "lx200.toml"))
@@ -43,6 +74,11 @@ def main() -> None:
     ap.add_argument("--executor", default="processes", choices=("processes", "dask", "serial"))
     ap.add_argument("--runner", default="cases.life:run_design")
     ap.add_argument("--k-only", action="store_true", help="only wear.coefficient uncertain")
+    ap.add_argument("--lives", default="auto", choices=("auto", "every", "fitted"),
+                    help="cases.uncertainty.lives: every group's full life, or full lives at anchors and a fit")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="case overrides (jam.enabled=true)")
+    ap.add_argument("--verify", action="store_true",
+                    help="also run the full life of every sample of A (lives='every') and compare the quantiles")
     a = ap.parse_args()
 
     from cases.input.loader import load_case
@@ -54,11 +90,13 @@ def main() -> None:
         if a.k_only:
             path = Path(tmp) / "k_only.toml"
             path.write_text(f'base = "{Path(a.case).resolve().as_posix()}"\n{K_ONLY}', encoding="utf-8")
-        case = load_case(path)
+        case = load_case(path, a.set)
+        floor = import_floor()
         t0 = time.perf_counter()
         dist = life_distribution(case, a.samples, out_dir=Path(tmp) / "run", runner=a.runner,
-                                 backend=Backend(a.executor, workers=a.workers))
+                                 backend=Backend(a.executor, workers=a.workers), lives=a.lives)
         wall = time.perf_counter() - t0
+        check = verify(case, dist, a, Path(tmp) / "every") if a.verify else {}
     c = dist.cost
     q = dist.statistics["quantiles"]
     print(json.dumps({
@@ -68,7 +106,10 @@ def main() -> None:
         "wall_s": round(wall, 2), "lives_s": round(c["seconds"], 2),
         "s_per_life": round(c["seconds"] * a.workers / max(c["lives_run"], 1), 4),
         "P5_h": q["P5"]["hours"], "P50_h": q["P50"]["hours"], "P95_h": q["P95"]["hours"],
-        "target_met": wall <= 60.0, "python": platform.python_version(), "machine": platform.machine(),
+        "import_floor_s": round(floor, 3), "floor_ratio": round(wall / floor, 1),
+        "target_met": wall <= 100.0 * floor, "overrides": a.set,
+        "surrogate_error_estimate_rel": (dist.surrogate or {}).get("life_error_estimate_rel"), **check,
+        "python": platform.python_version(), "machine": platform.machine(),
         "load_avg_1min": os.getloadavg()[0]}))
 
 

@@ -52,8 +52,6 @@ FORMAT_DEBT: dict[str, int] = {
     "function cases/entry/life.py:run_life": 73,
     "function cases/input/requirements.py:parse_requirements": 84,
     "function cases/sweep/run.py:run_sweep": 72,
-    "function cases/uncertainty/analysis.py:life_distribution": 66,
-    "function cases/uncertainty/update.py:fit_rate": 61,
     "function fem/analysis.py:solve": 61,
     "function fem/inp.py:write_inp": 79,
     "function mesh/build.py:make_spec": 99,

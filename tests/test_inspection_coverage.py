@@ -7,7 +7,7 @@ remaining life, exact by the time scaling of the wear trajectory with K
 (``cases.uncertainty.scaling``): L(K) = L(K0) K0 / K. The P5-P95 interval of
 ``remaining_life`` must cover it in about 90 % of the flights: 200 flights, seed 23, allowed
 [0.84, 0.96] (3 binomial standard deviations, 0.021 each, about 0.90). The lives are the thickness
-runner's (``cases.uncertainty.runners``; equal to the full loop where thickness governs, as it
+runner's (``tests/uncertainty_runners.py``; equal to the full loop where thickness governs, as it
 does for the LX-200), so one flight costs one posterior and one life.
 """
 
@@ -22,12 +22,12 @@ from cases.input import adapters
 from cases.input.inspection import Inspection
 from cases.input.loader import load_case
 from cases.uncertainty.analysis import uncertain_keys
-from cases.uncertainty.runners import thickness_life
+from uncertainty_runners import thickness_life
 from cases.uncertainty.update import Inspections, posterior, remaining_life
 
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"
-RUNNER = "cases.uncertainty.runners:thickness_life"
+RUNNER = "uncertainty_runners:thickness_life"
 
 
 

@@ -1,7 +1,7 @@
 """The replacement and inspection plan (issue 23 item 3, ``cases.life.plan``).
 
 References: the life at K's (1 - p) quantile computed by another route (``WearModel.time_to_thickness``,
-``cases.uncertainty.runners.thickness_life``) is the p quantile of the life; the calendar at
+``tests/uncertainty_runners.py``) is the p quantile of the life; the calendar at
 ``plan.hours_per_week``; the Fisher-information forecast of the next survey against the curvature of
 the actual refit with that survey added (Gauss-Newton is exact for noise-free readings).
 """
@@ -24,7 +24,7 @@ from cases.input.inspection import Inspection
 from cases.life import predict_life
 from cases.input.loader import load_case
 from cases.life.plan import life_plan, plan_from_draws
-from cases.uncertainty.runners import thickness_life
+from uncertainty_runners import thickness_life
 from cases.uncertainty.update import Inspections, fit_rate, inspection_restart
 
 ROOT = Path(__file__).resolve().parents[1]

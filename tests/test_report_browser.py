@@ -124,7 +124,7 @@ def test_the_check_catches_a_console_error_and_a_broken_figure(tmp_path):
 
 
 def test_sweep_report_renders_in_chromium(tmp_path):
-    """A 2 x 2 sweep on the thickness runner (``cases.uncertainty.runners``, exact where thickness
+    """A 2 x 2 sweep on the thickness runner (``tests/uncertainty_runners.py``, exact where thickness
     governs): the report names the longest-lived design and shows its life as the store holds it."""
     import sqlite3
 
@@ -133,7 +133,7 @@ def test_sweep_report_renders_in_chromium(tmp_path):
                   '"flight.thickness_m" = [0.008, 0.010]\n')
     out = tmp_path / "sweep"
     assert main(["sweep", str(sf), "--out", str(out), "--executor", "serial", "--quiet",
-                 "--runner", "cases.uncertainty.runners:thickness_life"]) == 0
+                 "--runner", "uncertainty_runners:thickness_life"]) == 0
     dom, console = load(out / "report.html", tmp_path)
     assert console == []
     n_img = len(re.findall(r"<img\b", dom))

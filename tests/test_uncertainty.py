@@ -23,7 +23,7 @@ from cases.input.loader import load_case
 from cases.uncertainty.analysis import life_distribution, uncertain_keys
 from cases.input.distributions import Uncertain
 from cases.uncertainty.run import run_samples
-from cases.uncertainty.runners import thickness_life
+from uncertainty_runners import thickness_life
 from cases.uncertainty.sampling import make_design, marginal_error
 from cases.uncertainty.statistics import sobol
 
@@ -148,7 +148,7 @@ def test_default_case_first_order_sum_and_k_dominates(tmp_path):
     default case is thickness-governed, test above)."""
     case = load_case(LX200)
     dist = life_distribution(case, 256, seed=0, out_dir=tmp_path / "run",
-                             runner="cases.uncertainty.runners:thickness_life", n_sobol=64)
+                             runner="uncertainty_runners:thickness_life", n_sobol=64)
     idx = dist.sensitivity["indices"]
     half = [0.5 * (v["first_ci"][1] - v["first_ci"][0]) for v in idx.values()]
     assert dist.sensitivity["sum_first"] <= 1.0 + math.sqrt(sum(h * h for h in half))
@@ -236,7 +236,7 @@ def test_process_pool_runs_and_resumes_the_groups(tmp_path):
     from cases.sweep import Backend
 
     backend = Backend("processes", workers=2)
-    runner = "cases.uncertainty.runners:thickness_life"
+    runner = "uncertainty_runners:thickness_life"
     first = run_samples(case, keys, values, tmp_path / "run", backend=backend, runner=runner)
     assert first["run"] == 3 and first["groups"] == 3
     again = run_samples(case, keys, values, tmp_path / "run", backend=backend, runner=runner, resume=True)

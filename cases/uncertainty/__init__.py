@@ -8,11 +8,14 @@ Modules (imported where used; the ``[uncertainty]`` table's distributions are re
 - ``scaling``: the exact time scaling of a life by the wear-rate keys, and the grouping of
   samples that share a geometry;
 - ``run``: the groups as sweep designs on the sweep executors, resumable;
+- ``wear_trips``: every sample's wear and geometric trip times, exactly, without a solve;
+- ``surrogate``: the structural trip times fitted over the geometry keys from full lives at anchors,
+  its errors measured; ``lives``: which of the two a distribution runs (every group's life, or the fit);
 - ``statistics``: quantiles, P(fail by H), governing shares, Sobol indices;
 - ``update``: inspections, the gauge likelihood, the posterior, the remaining life;
 - ``quantile``: the life at a quantile of the prior (a design check's life);
-- ``readings``, ``posterior``, ``analysis``, ``runners``: the readings' likelihood, the posterior, the
-  distribution as a sweep, the runners of its designs.
+- ``readings``, ``posterior``, ``analysis``: the readings' likelihood, the posterior, the distribution
+  in one call.
 
 A room of rank ``sweep``'s (``tests/test_imports.py``): below the entries, reports and commands.
 """

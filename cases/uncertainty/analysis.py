@@ -21,6 +21,7 @@ import numpy as np
 from ..input.distributions import Uncertain, parse_uncertainty
 from ..input.loader import Case
 from ..sweep import Backend
+from .lives import choose, fitted_lives
 from .run import run_samples
 from .sampling import Design, make_design, marginal_error, pow2_floor
 from .scaling import rate_exponents
@@ -33,6 +34,7 @@ from .statistics import (
     sobol,
     widest_interval,
 )
+from .surrogate import default_anchors
 
 DEFAULT_RUNNER = "cases.life:run_design"
 
@@ -71,6 +73,7 @@ class Distribution:
     sensitivity: dict | None
     cost: dict
     sensitivity_skipped: str | None = None  # why there are no indices (too few points, too wide)
+    surrogate: dict | None = None  # the fit of the structural trips and its measured errors (``lives``)
 
     def lives(self) -> np.ndarray:
         return lives_array(self.rows)[0]
@@ -87,6 +90,7 @@ class Distribution:
             "sensitivity_skipped": self.sensitivity_skipped,
             "qmc_marginal_error": marginal_error(self.design.a_unit),
             "cost": self.cost,
+            "surrogate": self.surrogate,
         }
 
 
@@ -102,43 +106,27 @@ def life_distribution(
     resume: bool = False,
     progress: bool = False,
     n_sobol: int | None = None,
+    lives: str = "auto",
+    anchors: int | None = None,
 ) -> Distribution:
-    """Sample the case's ``[uncertainty]``, run every life, return the statistics."""
+    """Sample the case's ``[uncertainty]``, run the lives (``lives``: ``cases.uncertainty.lives``), return
+    the statistics."""
     unc = uncertain_keys(case)
     ns = default_n_sobol(case, unc, n) if n_sobol is None else n_sobol
     des = make_design(unc, n, seed, ns)
-    d, n_a, n_s = len(unc), des.n, des.n_sobol
-    nominal = np.array([[case[u.key] if case[u.key] is not None else u.ppf(0.5)[()] for u in unc]]).reshape(1, d)
-    g = geometry_keys(case, unc)
-    skipped = None
-    if d and n_s < MIN_SOBOL_POINTS:  # indices that mean nothing: their lives are not run either
-        skipped = f"{skip_reason(n_s, None)}; {_advice(MIN_SOBOL_POINTS, g, n_sobol is not None)}"
-    sobol_on = bool(d) and skipped is None
-    parts = [des.a]
-    if sobol_on:
-        parts += [des.b, des.ab.reshape(d * n_s, d)]
-    parts.append(nominal)
-    values = np.vstack(parts)
-    out = run_samples(case, des.keys, values, out_dir, backend=backend, runner=runner, resume=resume, progress=progress)
+    skipped = _too_few_points(case, unc, des, n_sobol is not None)
+    sobol_on = bool(unc) and skipped is None
+    values = sample_table(case, unc, des, sobol_on)
+    run = {"backend": backend, "runner": runner, "resume": resume, "progress": progress}
+    if choose(case, des.keys, values, lives, anchors or default_anchors(geometry_keys(case, unc))):
+        out = fitted_lives(case, unc, values, out_dir, anchors=anchors, seed=seed, **run)
+    else:
+        out = run_samples(case, des.keys, values, out_dir, **run)
     rows = out["rows"]
-    rows_a = rows[:n_a]
-    stats_ = life_statistics(rows_a, by_hours, case["life.max_hours"])
+    stats_ = life_statistics(rows[: des.n], by_hours, case["life.max_hours"])
     sens = None
     if sobol_on:
-        cap = case["life.max_hours"]
-        life_all, ok_all = lives_array(rows)
-        f = np.minimum(life_all, cap)
-        f_a, f_b = f[:n_s], f[n_a : n_a + n_s]
-        f_ab = f[n_a + n_s : n_a + n_s + d * n_s].reshape(d, n_s)
-        good = ok_all[:n_s].all() and ok_all[n_a : n_a + n_s * (d + 1)].all()
-        sens = sobol(f_a, f_b, f_ab, des.keys, seed) if good else None
-        why = skip_reason(n_s, sens)
-        if why is not None:
-            need = points_for_interval(n_s, widest_interval(sens)[0])
-            skipped, sens = (
-                f"{why}; {_advice(need, g, n_sobol is not None)} (the width falls about as 1 / sqrt(points))",
-                None,
-            )
+        sens, skipped = _indices(case, des, rows, seed, geometry_keys(case, unc), n_sobol is not None)
     cost = {
         "lives_run": out["run"],
         "lives_skipped": out["skipped"],
@@ -149,10 +137,45 @@ def life_distribution(
     return Distribution(
         design=des,
         uncertain=unc,
-        rows=rows_a,
+        rows=rows[: des.n],
         nominal=rows[-1],
         statistics=stats_,
         sensitivity=sens,
         cost=cost,
         sensitivity_skipped=skipped,
+        surrogate=out.get("surrogate"),
     )
+
+
+def sample_table(case: Case, unc: Sequence[Uncertain], des: Design, sobol_on: bool) -> np.ndarray:
+    """Every row a life is needed for: A, (B and the AB_i with the indices), the nominal case last."""
+    d = len(unc)
+    nominal = np.array([[case[u.key] if case[u.key] is not None else u.ppf(0.5)[()] for u in unc]]).reshape(1, d)
+    parts = [des.a]
+    if sobol_on:
+        parts += [des.b, des.ab.reshape(d * des.n_sobol, d)]
+    parts.append(nominal)
+    return np.vstack(parts)
+
+
+def _too_few_points(case: Case, unc: Sequence[Uncertain], des: Design, pinned: bool) -> str | None:
+    """Why the indices are skipped before any life (too few points: their lives are not run either)."""
+    if unc and des.n_sobol < MIN_SOBOL_POINTS:
+        return f"{skip_reason(des.n_sobol, None)}; {_advice(MIN_SOBOL_POINTS, geometry_keys(case, unc), pinned)}"
+    return None
+
+
+def _indices(case: Case, des: Design, rows: list, seed: int, g: int, pinned: bool) -> tuple[dict | None, str | None]:
+    """The Sobol' indices from the rows of :func:`sample_table` (lives capped at the horizon), or why not."""
+    d, n_a, n_s = len(des.keys), des.n, des.n_sobol
+    life_all, ok_all = lives_array(rows)
+    f = np.minimum(life_all, case["life.max_hours"])
+    f_a, f_b = f[:n_s], f[n_a : n_a + n_s]
+    f_ab = f[n_a + n_s : n_a + n_s + d * n_s].reshape(d, n_s)
+    good = ok_all[:n_s].all() and ok_all[n_a : n_a + n_s * (d + 1)].all()
+    sens = sobol(f_a, f_b, f_ab, des.keys, seed) if good else None
+    why = skip_reason(n_s, sens)
+    if why is None:
+        return sens, None
+    need = points_for_interval(n_s, widest_interval(sens)[0]) if sens is not None else MIN_SOBOL_POINTS
+    return None, f"{why}; {_advice(need, g, pinned)} (the width falls about as 1 / sqrt(points))"

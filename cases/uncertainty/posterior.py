@@ -133,12 +133,10 @@ def posterior(
     loglik = Likelihood(case, keys, data)
     rng = np.random.default_rng(seed)
     mu, cov = np.zeros(d), np.eye(d)
-    z, logq = None, None
-    beta, logw, rounds = 0.0, None, 0
+    z = rng.standard_normal((n, d))
+    beta, logw, rounds = 0.0, np.zeros(n), 0
     for rounds in range(1, max_rounds + 1):
-        if z is None:
-            z = rng.standard_normal((n, d))
-        else:
+        if rounds > 1:
             n_def = max(1, n // 10)
             z = np.vstack([rng.multivariate_normal(mu, cov, size=n - n_def), rng.standard_normal((n_def, d))])
         logq = (

@@ -127,19 +127,20 @@ def life_at_quantile(
         lives = [life_row.get("life_hours")]
         method, n_run = "time scaling", 0
     else:
-        if runner is None:
-            from ..life import run_design as runner
+        from ..life import run_design
+
+        run = runner or run_design
         unit = sobol_unit(len(geo), samples, SEED + 1)
         base = case.deterministic()
         lives = [
-            runner(base.with_overrides({u.key: float(u.ppf(unit[j : j + 1, i])[0]) for i, u in enumerate(geo)})).get(
+            run(base.with_overrides({u.key: float(u.ppf(unit[j : j + 1, i])[0]) for i, u in enumerate(geo)})).get(
                 "life_hours"
             )
             for j in range(samples)
         ]
         method, n_run = f"time scaling x {samples} samples", samples
     reached = np.array([v is not None and math.isfinite(float(v)) for v in lives])
-    life = np.array([float(v) if r else horizon for v, r in zip(lives, reached)])
+    life = np.array([float(v) if v is not None and r else horizon for v, r in zip(lives, reached)])
     value = _quantile(case, exact, e, np.outer(life, f).ravel(), q)
     # a horizon standing in for a life counts where it could lie at or below the quantile
     g_min = 1.0 if exact is None else float(np.min((exact.ppf(np.array([1e-12, 1 - 1e-12])) / case[exact.key]) ** -e))

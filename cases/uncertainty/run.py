@@ -29,7 +29,8 @@ def plan(case: Case, keys: Sequence[str], values: np.ndarray) -> tuple[list[Grou
     """The groups of the sample and the sweep that runs their reference lives."""
     base = case.deterministic()
     groups = group_samples(base, keys, values)
-    designs, seen = [], {}
+    designs: list[Design] = []
+    seen: dict[str, int] = {}
     for g in groups:
         ref = reference_case(base, g)
         did = design_id(ref)

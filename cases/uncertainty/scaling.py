@@ -87,14 +87,18 @@ def reference_case(case: Case, group: Group) -> Case:
     over = dict(group.overrides)
     f_min = min(group.factors)
     if f_min < 1.0:
-        over["life.max_hours"] = min(KEYS["life.max_hours"].hi, case["life.max_hours"] / f_min)
+        hi = KEYS["life.max_hours"].hi
+        over["life.max_hours"] = min(math.inf if hi is None else hi, case["life.max_hours"] / f_min)
     return case.with_overrides(over) if over else case
 
 
 def scale_row(ref: Mapping[str, Any], factor: float, max_hours: float, start_hours: float = 0.0) -> dict[str, Any]:
-    """A member's life from its reference's row: every trip time from the start times ``factor``."""
+    """A member's life from its reference's row: every trip time from the start times ``factor`` (every
+    criterion the reference's row has, the jam scene's too), and each final margin as it is (the member
+    ends in the reference's final state, later or sooner)."""
     trips: dict[str, float | None] = {}
-    for c in CRITERIA:
+    names = [k[len("trip_hours.") :] for k in ref if k.startswith("trip_hours.")] or list(CRITERIA)
+    for c in names:
         t = ref.get(f"trip_hours.{c}")
         if t is None or (isinstance(t, float) and math.isnan(t)):
             trips[c] = None
@@ -102,11 +106,12 @@ def scale_row(ref: Mapping[str, Any], factor: float, max_hours: float, start_hou
         t = start_hours + (float(t) - start_hours) * factor
         trips[c] = t if t <= max_hours * (1 + 1e-12) else None
     done = {c: t for c, t in trips.items() if t is not None}
-    gov = min(done, key=done.get) if done else None
+    gov = min(done, key=done.__getitem__) if done else None
     life = done[gov] if gov else None
     return {
         "life_hours": life,
         "governing_criterion": gov,
         "remaining_hours": None if life is None else life - start_hours,
         **{f"trip_hours.{c}": t for c, t in trips.items()},
+        **{k: v for k, v in ref.items() if k.startswith("margin.")},
     }

@@ -145,15 +145,16 @@ def sobol(
         )
     lo, hi = np.ravel(boot.confidence_interval.low), np.ravel(boot.confidence_interval.high)
     c1, ct = (lo[:d], hi[:d]), (lo[d:], hi[d:])
-    out = {
+    indices: dict[str, dict[str, Any]] = {}
+    out: dict[str, Any] = {
         "n": n,
         "level": level,
         "seed": seed,
         "method": f"scipy.stats.sobol_indices (Saltelli 2010 / Jansen), BCa bootstrap CI ({N_RESAMPLES} resamples)",
-        "indices": {},
+        "indices": indices,
     }
     for j, k in enumerate(keys):
-        out["indices"][k] = {
+        indices[k] = {
             "first": float(s1[j]),
             "first_ci": [float(c1[0][j]), float(c1[1][j])],
             "total": float(st[j]),

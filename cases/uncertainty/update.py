@@ -140,14 +140,28 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
     """The rate factor that best explains every campaign (module doc): a vectorised scan of
     ln s over ``FIT_FACTOR_RANGE`` (within the key's schema range), refined by a parabola
     through the best three points; sd of ln s from the curvature."""
-    from ..input.schema import KEYS
-
     c = case.deterministic()
     key = rate_key(c)
     nominal = float(c[key])
+    objective = _rate_objective(c, data, prior, nominal)
+    lo, hi = _factor_range(key, nominal)
+    g_best, sd = _minimum(objective, np.linspace(math.log(lo), math.log(hi), 4001))
+    return _rate_fit(key, nominal, g_best, sd, objective, data, prior)
+
+
+def _factor_range(key: str, nominal: float) -> tuple[float, float]:
+    """``FIT_FACTOR_RANGE`` within the key's schema range, as factors of ``nominal``."""
+    from ..input.schema import KEYS
+
     k = KEYS[key]
     lo = max(FIT_FACTOR_RANGE[0], (k.lo if k.lo is not None else 0.0) / nominal * (1 + 1e-12))
     hi = min(FIT_FACTOR_RANGE[1], (k.hi if k.hi is not None else math.inf) / nominal)
+    return lo, hi
+
+
+def _rate_objective(c: Case, data: Inspections, prior: Uncertain | None, nominal: float):
+    """g = ln s -> (the negative log posterior (or half the chi-square without a prior), each campaign's
+    predicted thickness), vectorised over an array of g."""
     models = [adapters.wear_setup(c, i.radius_m) for i in data.items]
     sigma = data.sigma_m
 
@@ -165,20 +179,30 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
                 j -= np.log(prior.pdf(nominal * s)) + g  # the prior density of ln(key)
         return j, preds
 
-    grid = np.linspace(math.log(lo), math.log(hi), 4001)
+    return objective
+
+
+def _minimum(objective, grid: np.ndarray) -> tuple[float, float]:
+    """(g at the objective's minimum over ``grid``, refined by the parabola through the best three points;
+    the sd of g from the curvature there); (0, inf) when the objective is flat (no wear, no prior)."""
     j, _ = objective(grid)
     if not np.isfinite(j).any() or np.ptp(j[np.isfinite(j)]) < 1e-12:  # no wear, no prior: the case's rate
-        g_best, sd = 0.0, math.inf
-    else:
-        i = int(np.clip(np.nanargmin(np.where(np.isfinite(j), j, np.inf)), 1, grid.size - 2))
-        g3, j3 = grid[i - 1 : i + 2], j[i - 1 : i + 2]
-        den = j3[0] - 2 * j3[1] + j3[2]
-        g_best = float(g3[1] + 0.5 * (g3[1] - g3[0]) * (j3[0] - j3[2]) / den) if den > 0 else float(g3[1])
-        g_best = float(np.clip(g_best, grid[0], grid[-1]))
-        h = 1e-3
-        jj, _ = objective(np.array([g_best - h, g_best, g_best + h]))
-        curv = (jj[0] - 2 * jj[1] + jj[2]) / (h * h)
-        sd = 1.0 / math.sqrt(curv) if np.isfinite(curv) and curv > 1e-12 else math.inf
+        return 0.0, math.inf
+    i = int(np.clip(np.nanargmin(np.where(np.isfinite(j), j, np.inf)), 1, grid.size - 2))
+    g3, j3 = grid[i - 1 : i + 2], j[i - 1 : i + 2]
+    den = j3[0] - 2 * j3[1] + j3[2]
+    g_best = float(g3[1] + 0.5 * (g3[1] - g3[0]) * (j3[0] - j3[2]) / den) if den > 0 else float(g3[1])
+    g_best = float(np.clip(g_best, grid[0], grid[-1]))
+    h = 1e-3
+    jj, _ = objective(np.array([g_best - h, g_best, g_best + h]))
+    curv = (jj[0] - 2 * jj[1] + jj[2]) / (h * h)
+    return g_best, (1.0 / math.sqrt(curv) if np.isfinite(curv) and curv > 1e-12 else math.inf)
+
+
+def _rate_fit(
+    key: str, nominal: float, g_best: float, sd: float, objective, data: Inspections, prior: Uncertain | None
+) -> RateFit:
+    """The fit at ``g_best`` with its residuals (RMS and the worst: value, radius, hours)."""
     _, preds = objective(np.array(g_best))
     res = np.concatenate([insp.thickness_m - p for p, insp in zip(preds, data.items)])
     rad = np.concatenate([i.radius_m for i in data.items])
@@ -193,7 +217,7 @@ def fit_rate(case: Case, data: Inspections, prior: Uncertain | None = None) -> R
         prior=prior.describe() if prior is not None else None,
         readings=int(res.size),
         campaigns_hours=tuple(i.operating_hours for i in data.items),
-        sigma_m=sigma,
+        sigma_m=data.sigma_m,
         rms_residual_m=float(np.sqrt(np.mean(res * res))),
         worst_residual=(float(res[w]), float(rad[w]), float(hrs[w])),
     )

@@ -1,4 +1,6 @@
-"""A cheap runner for tests and screening: the thickness criterion from the wear model alone.
+"""A cheap runner for tests: the thickness criterion from the wear model alone (a test helper, not in the
+packages: issue 21 item 7; the sweep workers import it as ``uncertainty_runners:thickness_life``, this folder
+being on ``sys.path`` under pytest and the spawned workers inheriting it).
 
 ``thickness_life(case)`` is the time at which the thinnest point reaches
 ``failure.min_thickness_fraction`` of ``flight.thickness_m`` (``WearModel.time_to_thickness``:
@@ -12,9 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..input import adapters
-from ..input.loader import Case
-from ..life import SECONDS_PER_HOUR
+from cases.input import adapters
+from cases.input.loader import Case
+from cases.life import SECONDS_PER_HOUR
 
 
 def thickness_life(case: Case) -> dict:
