@@ -43,9 +43,9 @@ from .solvers import solve_spd
 from .weld import WeldStress
 
 ENDS = ("helical", "translation", "open")
-#: What :func:`solve` recovers: every stress field ("all"), or only the displacement, the tip, the
-#: weld's linearised stress and the resultants ("weld"; the stress fields and peaks are then None / NaN).
-RECOVER = ("all", "weld")
+#: What :func:`solve` recovers: every stress field ("all"); von Mises and its peaks ("peaks": principal NaN);
+#: or only the displacement, tip, weld's linearised stress and resultants ("weld": fields None, peaks NaN).
+RECOVER = ("all", "peaks", "weld")
 REQUIRED_BOUNDARIES = ("carrying", "shaft", "outer")
 
 
@@ -429,7 +429,7 @@ def solve(
     t4 = time.perf_counter()
     sec["solve"] = t4 - t3
 
-    res = _recover(flight_mesh, basis, topo, material, f, u, fe_body, fe_face, fb, recover == "all")
+    res = _recover(flight_mesh, basis, topo, material, f, u, fe_body, fe_face, fb, recover)
     t5 = time.perf_counter()
     sec["recovery"] = t5 - t4
     sec["total"] = t5 - t0
@@ -455,10 +455,10 @@ def _recover(
     fe_body,
     fe_face,
     fb,
-    fields: bool = True,
+    recover: str = "all",
 ) -> dict:
-    """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants (without
-    ``fields``: no stress field, peak or corner value, :data:`RECOVER` "weld")."""
+    """Every result of a solved displacement ``u``: stresses, tip, weld, peaks, resultants (``recover``
+    "weld": no stress field, peak or corner value; "peaks": no principal stress, :data:`RECOVER`)."""
     uu = u.reshape(-1, 3)
     tip = uu[topo.outer]
     i_tip = int(np.argmax(np.linalg.norm(tip, axis=1)))
@@ -479,9 +479,9 @@ def _recover(
         applied_moment_nm=applied_moment(basis, topo, f),
         reaction_moment_nm=np.cross(x_sh, r_sh).sum(axis=0),
     )
-    if not fields:
+    if recover == "weld":
         return {**out, **dict.fromkeys(FIELD_VALUES, math.nan), **dict.fromkeys(FIELD_ARRAYS)}
-    st = stresses(flight_mesh.mesh, basis, uu, material)
+    st = stresses(flight_mesh.mesh, basis, uu, material, principal=recover == "all")
     corner_peak, peak_away, by_offset = peaks(flight_mesh, basis, topo, st, t_root)
     return dict(
         out,

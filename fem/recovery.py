@@ -66,28 +66,35 @@ def _vertex_element(mesh):
     return ElementHex1() if isinstance(mesh, MeshHex) else ElementTetP1()
 
 
-def stresses(mesh, basis, uu: np.ndarray, material) -> Stresses:
-    """The stresses of the displacement ``uu`` (N, 3), in element chunks (``fem.CHUNK``)."""
+def stresses(mesh, basis, uu: np.ndarray, material, principal: bool = True) -> Stresses:
+    """The stresses of the displacement ``uu`` (N, 3), in element chunks (``fem.CHUNK``); without
+    ``principal`` the principal stresses and the vertex averages are NaN (what a life step does not
+    read, ``fem.solve(recover="peaks")``: two eigenvalue solves per solve saved, issue 24)."""
     from .assembly import CHUNK
     from .cells import cell_values
 
     lam, mu = material.lame_lambda_pa, material.shear_modulus_pa
     nel = mesh.t.shape[1]
     vm = np.empty((nel, basis.dx.shape[1]))
-    p1 = np.empty_like(vm)
+    p1 = np.empty_like(vm) if principal else np.full_like(vm, np.nan)
     grads_all = np.stack([basis.basis[a][0].grad for a in range(basis.Nbfun)])
     for lo in range(0, nel, CHUNK):
         hi = min(nel, lo + CHUNK)
         gr = grads_all[:, :, lo:hi].transpose(2, 3, 0, 1)
         sig = cauchy_stress(displacement_gradient(gr, uu[basis.element_dofs[:, lo:hi].T]), lam, mu)
         vm[lo:hi] = von_mises(sig)
-        p1[lo:hi] = max_principal(sig)
+        if principal:
+            p1[lo:hi] = max_principal(sig)
     # the element's own stress at its vertices (a quadrature rule whose points are the
     # reference vertices, in the order of mesh.t), averaged over the elements at each vertex
     ref = _vertex_element(mesh).doflocs.T
     bv = cell_values(mesh, basis.elem, basis.element_dofs, basis.N, quadrature=(ref, np.ones(ref.shape[1])))
     gv = np.stack([bv.basis[a][0].grad for a in range(bv.Nbfun)]).transpose(2, 3, 0, 1)
     sig_v = cauchy_stress(displacement_gradient(gv, uu[basis.element_dofs.T]), lam, mu)
-    vm_v, p1_v = von_mises(sig_v), max_principal(sig_v)
+    vm_v = von_mises(sig_v)
     nv = mesh.nvertices
+    if not principal:
+        p1_v, none = np.full_like(vm_v, np.nan), np.full(nv, np.nan)
+        return Stresses(vm, p1, vm_v, p1_v, none, none)
+    p1_v = max_principal(sig_v)
     return Stresses(vm, p1, vm_v, p1_v, vertex_average(vm_v, mesh.t, nv), vertex_average(p1_v, mesh.t, nv))

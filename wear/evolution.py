@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -51,6 +52,13 @@ _SNAP = 1e-12  # relative tolerance for landing on an event
 
 
 THICKNESS_BASES = ("normal", "axial")
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """``a`` made read-only: a state's derived arrays are computed once (``cached_property``) and shared
+    by every caller (the life loop reads them tens of times per state; issue 24)."""
+    a.setflags(write=False)
+    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,59 +84,59 @@ class ThicknessState:
         if self.thickness_basis not in THICKNESS_BASES:
             raise InputError(f"thickness_basis = {self.thickness_basis!r}: allowed one of 'normal', 'axial'")
 
-    @property
+    @cached_property
     def normal_z(self) -> np.ndarray:
-        return face_normal_z(self.r_m, self.pitch_m)
+        return _frozen(face_normal_z(self.r_m, self.pitch_m))
 
-    @property
+    @cached_property
     def depth_per_thickness(self) -> np.ndarray:
         """Normal depth per unit thickness of the basis: 1 (normal) or n_z(r) (axial)."""
         if self.thickness_basis == "normal":
-            return np.ones_like(self.r_m)
+            return _frozen(np.ones_like(self.r_m))
         return self.normal_z
 
-    @property
+    @cached_property
     def interface_depth_m(self) -> np.ndarray:
         """Normal depth of the hardfacing / base interface."""
-        return self.hardfacing_m * self.depth_per_thickness
+        return _frozen(self.hardfacing_m * self.depth_per_thickness)
 
-    @property
+    @cached_property
     def full_depth_m(self) -> np.ndarray:
         """Normal depth at which the plate is worn through."""
-        return self.thickness_m * self.depth_per_thickness
+        return _frozen(self.thickness_m * self.depth_per_thickness)
 
-    @property
+    @cached_property
     def layer(self) -> np.ndarray:
         """Exposed layer per radius: 0 hardfacing, 1 base, 2 gone."""
         d = self.depth_m
-        return np.where(d >= self.full_depth_m, GONE, np.where(d >= self.interface_depth_m, BASE, HARDFACING))
+        return _frozen(np.where(d >= self.full_depth_m, GONE, np.where(d >= self.interface_depth_m, BASE, HARDFACING)))
 
-    @property
+    @cached_property
     def loss_m(self) -> np.ndarray:
         """Thickness lost per radius, in the state's basis."""
-        return self.depth_m / self.depth_per_thickness
+        return _frozen(self.depth_m / self.depth_per_thickness)
 
     @property
     def nominal_m(self) -> np.ndarray:
         """The new plate's thickness per radius, in the state's basis."""
         return np.broadcast_to(np.asarray(self.thickness_m, dtype=float), self.r_m.shape)
 
-    @property
+    @cached_property
     def thickness_left_m(self) -> np.ndarray:
         """Remaining plate thickness t(r) >= 0 in the state's basis (what the mesh needs)."""
-        return np.maximum(self.thickness_m - self.loss_m, 0.0)
+        return _frozen(np.maximum(self.thickness_m - self.loss_m, 0.0))
 
-    @property
+    @cached_property
     def hardfacing_left_m(self) -> np.ndarray:
         """Remaining hardfacing thickness per radius, in the state's basis."""
-        return np.clip(self.hardfacing_m - self.loss_m, 0.0, None)
+        return _frozen(np.clip(self.hardfacing_m - self.loss_m, 0.0, None))
 
     def with_thickness(self, thickness_left_m: np.ndarray, time_s: float) -> ThicknessState:
         """The state whose remaining thickness is ``thickness_left_m`` (same basis; e.g. measured)."""
         depth = (self.nominal_m - np.asarray(thickness_left_m, dtype=float)) * self.depth_per_thickness
         return replace(self, depth_m=np.maximum(depth, 0.0), time_s=float(time_s))
 
-    @property
+    @cached_property
     def effective_outer_radius_m(self) -> float:
         """Innermost radius where the remaining thickness reaches zero (r_a if nowhere)."""
         t = self.thickness_m - self.loss_m  # signed, virtual past wear-through
@@ -153,9 +161,15 @@ class WearModel:
     base_hardness_pa: float
     hardfacing_hardness_pa: float
 
+    @cached_property
+    def _layer_rates(self) -> tuple[np.ndarray, np.ndarray]:
+        hf, base = (
+            self.coefficient / h * self.intensity_w_per_m2 for h in (self.hardfacing_hardness_pa, self.base_hardness_pa)
+        )
+        return _frozen(hf), _frozen(base)
+
     def rate_in_layer(self, layer: int) -> np.ndarray:
-        h = self.hardfacing_hardness_pa if layer == HARDFACING else self.base_hardness_pa
-        return self.coefficient / h * self.intensity_w_per_m2
+        return self._layer_rates[0 if layer == HARDFACING else 1]
 
     def depth_rate(self, state: ThicknessState) -> np.ndarray:
         """Normal depth rate (m/s) per radius for the current state; 0 where worn through."""
@@ -171,26 +185,27 @@ class WearModel:
         """Thinning rate (m/s) per radius in the state's thickness basis."""
         return self.depth_rate(state) / state.depth_per_thickness
 
-    def _event_times(self, state: ThicknessState) -> np.ndarray:
+    def _events(self, state: ThicknessState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(event times, depth rates, the depth each radius's next event lands on) of ``state``."""
         lay = state.layer
         rate = self.depth_rate(state)
         target = np.where(lay == HARDFACING, state.interface_depth_m, state.full_depth_m)
         with np.errstate(divide="ignore", invalid="ignore"):
             t = np.where((rate > 0) & (lay != GONE), (target - state.depth_m) / rate, np.inf)
-        return np.maximum(t, 0.0)
+        return np.maximum(t, 0.0), rate, target
+
+    def _event_times(self, state: ThicknessState) -> np.ndarray:
+        return self._events(state)[0]
 
     def time_to_next_event(self, state: ThicknessState) -> float:
         """Time (s) until the next radius wears through a layer or the plate (inf: never)."""
         return float(np.min(self._event_times(state)))
 
-    def _advance_once(self, state: ThicknessState, dt: float) -> ThicknessState:
-        ev = self._event_times(state)
-        lay = state.layer
-        rate = self.depth_rate(state)
-        virtual = np.where(lay == GONE, self.rate_in_layer(BASE), 0.0)
+    def _advance_once(self, state: ThicknessState, dt: float, events=None) -> ThicknessState:
+        ev, rate, target = self._events(state) if events is None else events
+        virtual = np.where(state.layer == GONE, self.rate_in_layer(BASE), 0.0)
         d = state.depth_m + (rate + virtual) * dt
         hit = ev <= dt * (1.0 + _SNAP) + 1e-300
-        target = np.where(lay == HARDFACING, state.interface_depth_m, state.full_depth_m)
         d = np.where(hit, target, d)  # land exactly on the boundary
         return replace(state, depth_m=d, time_s=state.time_s + dt)
 
@@ -200,10 +215,11 @@ class WearModel:
             raise InputError(f"dt = {dt!r}: allowed [0, inf)")
         left = float(dt)
         for _ in range(10 * state.r_m.size + 10):
-            te = self.time_to_next_event(state)
+            events = self._events(state)
+            te = float(np.min(events[0]))
             if te > left * (1.0 + _SNAP):
-                return self._advance_once(state, left) if left > 0 else state
-            state = self._advance_once(state, te)
+                return self._advance_once(state, left, events) if left > 0 else state
+            state = self._advance_once(state, te, events)
             left -= te
             if left <= 0.0:
                 return state

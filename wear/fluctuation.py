@@ -44,6 +44,8 @@ from Table 7. docs/wear-model.md records the other closures tried.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .params import Bulk, FlightGeometry
@@ -76,27 +78,40 @@ def ive(n: int, y) -> np.ndarray:
     out = np.empty(y.shape)
     low = y <= _Y_SERIES
     x = y[low]
-    out[low] = (
-        (1.0 + _sum_of_products(0.25 * x * x, lambda k: 1.0 / (k * (k + n)), _SERIES_TERMS))
-        * (0.5 * x) ** n
-        * np.exp(-x)
-    )
+    out[low] = (1.0 + _sum_of_products(0.25 * x * x, "series", n, _SERIES_TERMS)) * (0.5 * x) ** n * np.exp(-x)
     x = y[~low]
-    out[~low] = (
-        1.0 + _sum_of_products(1.0 / x, lambda k: -(4.0 * n * n - (2.0 * k - 1.0) ** 2) / (8.0 * k), _EXPANSION_TERMS)
-    ) / np.sqrt(2.0 * np.pi * x)
+    out[~low] = (1.0 + _sum_of_products(1.0 / x, "expansion", n, _EXPANSION_TERMS)) / np.sqrt(2.0 * np.pi * x)
     return out
 
 
-def _sum_of_products(z: np.ndarray, c, terms: int) -> np.ndarray:
-    """sum_(k=1..terms) prod_(j=1..k) c(j) z: the series' terms from their ratios c(j) z.
+def _series_ratio(n: int):
+    return lambda k: 1.0 / (k * (k + n))
+
+
+def _expansion_ratio(n: int):
+    return lambda k: -(4.0 * n * n - (2.0 * k - 1.0) ** 2) / (8.0 * k)
+
+
+@lru_cache(maxsize=8)
+def _ratios(kind: str, n: int, terms: int) -> np.ndarray:
+    """The ratios c(k), k = 1 .. terms, as a (terms, 1) column: the same for every call (issue 24)."""
+    c = _series_ratio(n) if kind == "series" else _expansion_ratio(n)
+    out = c(np.arange(1, terms + 1, dtype=float)[:, None])
+    out.setflags(write=False)
+    return out
+
+
+def _sum_of_products(z: np.ndarray, kind: str, n: int, terms: int) -> np.ndarray:
+    """sum_(k=1..terms) prod_(j=1..k) c(j) z: the series' terms from their ratios c(j) z (``kind``
+    "series" or "expansion" of I_n).
 
     Short arrays (the wear model's 81 radii) take the terms in one (terms, n) product along
-    k, a few array operations whatever the number of terms; long ones (FEM loads at every
-    quadrature point) a running term, which keeps the memory to a few arrays."""
+    k, a few array operations whatever the number of terms (the ratios computed once per
+    series, :func:`_ratios`); long ones (FEM loads at every quadrature point) a running term,
+    which keeps the memory to a few arrays."""
     if z.size <= 4096:
-        k = np.arange(1, terms + 1, dtype=float)[:, None]
-        return np.cumprod(c(k) * z, axis=0).sum(axis=0)
+        return np.cumprod(_ratios(kind, n, terms) * z, axis=0).sum(axis=0)
+    c = _series_ratio(n) if kind == "series" else _expansion_ratio(n)
     term = np.ones_like(z)
     total = np.zeros_like(z)
     for j in range(1, terms + 1):

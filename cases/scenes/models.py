@@ -318,7 +318,7 @@ class FemModel(StructuralModel):
         t0 = time.perf_counter()
         self.prepare(radius_m, thickness_m)
         t1 = time.perf_counter()
-        res = [
+        res = [  # a step reads von Mises peaks, weld and tip: principal stresses only when kept (issue 24)
             fem.solve(
                 self.flight_mesh,
                 self.material,
@@ -326,6 +326,7 @@ class FemModel(StructuralModel):
                 ends=self.ends,
                 element=self.choice.element,
                 solver=self.solver,
+                recover="all" if keep_fields else "peaks",
             )
             for lc in self.load_cases
         ]

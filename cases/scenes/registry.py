@@ -6,6 +6,14 @@ from __future__ import annotations
 from .base import Criterion, Scene
 
 _REGISTRY: dict[str, Scene] = {}
+#: criterion name -> (its scene's name, the criterion), rebuilt on every (un)registration: the life loop
+#: asks ``scene_of`` and ``criterion`` hundreds of times per life (issue 24)
+_BY_CRITERION: dict[str, tuple[str, Criterion]] = {}
+
+
+def _index() -> None:
+    _BY_CRITERION.clear()
+    _BY_CRITERION.update({c.name: (s.name, c) for s in _REGISTRY.values() for c in s.criteria})
 
 
 def register(scene: Scene) -> Scene:
@@ -17,12 +25,14 @@ def register(scene: Scene) -> Scene:
     if clash:
         raise ValueError(f"scene {scene.name!r}: criterion {clash[0]!r} belongs to another scene")
     _REGISTRY[scene.name] = scene
+    _index()
     return scene
 
 
 def unregister(name: str) -> None:
     """Remove the scene ``name`` (a test's own scene, once the test is done)."""
     del _REGISTRY[name]
+    _index()
 
 
 def registered() -> tuple[Scene, ...]:
@@ -61,9 +71,10 @@ def active(case) -> tuple[Scene, ...]:
 
 def scene_of(criterion: str) -> str | None:
     """The name of the scene the criterion belongs to (None: no registered scene's)."""
-    return next((s.name for s in _REGISTRY.values() for c in s.criteria if c.name == criterion), None)
+    hit = _BY_CRITERION.get(criterion)
+    return hit[0] if hit is not None else None
 
 
 def criterion(name: str) -> Criterion:
-    """The registered criterion ``name``."""
-    return next(c for s in _REGISTRY.values() for c in s.criteria if c.name == name)
+    """The registered criterion ``name`` (KeyError: none of that name)."""
+    return _BY_CRITERION[name][1]

@@ -82,16 +82,36 @@ def one_line(exc: BaseException) -> str:
     return " ".join(text.split())
 
 
+def throughput(case: Case) -> float | None:
+    """The design's throughput estimate (``cases.sweep.throughput``), or None where the case or the
+    wear model refuses it (the row's error says why)."""
+    from wear import InputError
+
+    from ..input.errors import CaseError
+    from .throughput import throughput_kg_per_s
+
+    try:
+        return throughput_kg_per_s(case)
+    except (CaseError, InputError):  # the case's or the wear model's refusal; anything else is a bug
+        return None
+
+
 def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
-    """Run one design; return its row (status ``ok`` or ``error``)."""
+    """Run one design; return its row (status ``ok`` or ``error``) with its throughput estimate.
+
+    The estimate is computed here, after the runner: the life has solved the design's bulk, which
+    ``wear.bulk_balance`` remembers (2 ms against 8.5 ms alone), and the driver no longer computes
+    it while it plans (9 s of one core for 1,000 designs before any worker started; issue 24)."""
     row: dict[str, Any] = {
         "design_id": task["design_id"],
         "status": "ok",
         "error": None,
         "error_type": None,
         "user_error": None,
+        "throughput_kg_per_s": None,
     }
     t0 = time.perf_counter()
+    case = None
     with _RUN_LOCK:
         try:
             case = validate(task["case"], source=task.get("source", ""))
@@ -110,6 +130,8 @@ def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
                 error_type=type(exc).__name__,
                 user_error=int(bool(getattr(type(exc), "user_error", False))),
             )
+        if case is not None:
+            row["throughput_kg_per_s"] = _plain(throughput(case))
     row["wall_s"] = time.perf_counter() - t0
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     row["finished_utc"] = datetime.now(UTC).isoformat(timespec="milliseconds")

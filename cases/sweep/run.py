@@ -28,8 +28,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from wear import InputError
-
 from ..input.errors import CaseError
 from . import store
 from .backends import Backend, connect_client, iter_rows
@@ -37,7 +35,6 @@ from .estimate import describe
 from .execute import DEFAULT_RUNNER, Runner
 from .ids import canonical_json
 from .spec import Sweep
-from .throughput import throughput_kg_per_s
 
 
 @dataclass(frozen=True)
@@ -59,7 +56,8 @@ class SweepResult:
 
 
 def plan_rows(sweep: Sweep) -> list[dict[str, Any]]:
-    """The store's planned row for every design: id, position, label, inputs, throughput."""
+    """The store's planned row for every design: id, position, label, inputs (the throughput estimate
+    comes with the design's row from its worker: ``cases.sweep.execute.run_task``)."""
     rows = []
     for d in sweep.designs:
         row: dict[str, Any] = {
@@ -67,7 +65,6 @@ def plan_rows(sweep: Sweep) -> list[dict[str, Any]]:
             "seq": d.seq,
             "label": d.label,
             "case_json": canonical_json(d.case),
-            "throughput_kg_per_s": _throughput(d.case),
         }
         for k in sweep.input_keys:
             v = d.case[k]
@@ -83,14 +80,6 @@ def requirements_text(sweep: Sweep) -> str:
 
     reqs = sweep.requirements
     return json.dumps(None if reqs is None else reqs.as_dict(), sort_keys=True)
-
-
-def _throughput(case) -> float | None:
-    """The estimate, or None where the wear model rejects the case (the run records why)."""
-    try:
-        return throughput_kg_per_s(case)
-    except (CaseError, InputError):  # the case's or the wear model's refusal; anything else is a bug
-        return None
 
 
 def check_out_dir(sweep: Sweep, out_dir: str | Path, resume: bool) -> None:

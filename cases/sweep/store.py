@@ -139,8 +139,8 @@ def ids_by_status(conn: sqlite3.Connection) -> dict[str, str]:
 def plan(conn: sqlite3.Connection, rows: Iterable[Mapping[str, Any]], info: Mapping[str, Any]) -> int:
     """Insert planned designs not yet in the store as ``pending``; refresh seq and label.
 
-    ``rows`` carry ``design_id``, ``seq``, ``label``, ``case_json``,
-    ``throughput_kg_per_s`` and the input keys. Returns the number inserted.
+    ``rows`` carry ``design_id``, ``seq``, ``label``, ``case_json`` and the input keys (the
+    throughput estimate comes with the finished row). Returns the number inserted.
     """
     added = 0
     with conn:
