@@ -105,28 +105,13 @@ def write_inp(
     spec = element_spec(element)
     if ends not in ENDS:
         raise FemError(f"fem.ends = {ends!r}: allowed one of " + ", ".join(repr(e) for e in ENDS))
-    mesh = flight_mesh.mesh
-    hexes = isinstance(mesh, MeshHex)
+    hexes = isinstance(flight_mesh.mesh, MeshHex)
     quad = element_spec("HexS2" if hexes else "TetP2")  # the exported element's own space
-    basis = Basis(mesh, quad.make(), intorder=quad.intorder)
+    basis = Basis(flight_mesh.mesh, quad.make(), intorder=quad.intorder)
     f, _, _, _ = load_vector(flight_mesh, basis, quad, material, loads)
     conn = connectivity(basis, hexes) + 1
+    shaft, eqs, rot = _supports(flight_mesh, basis, ends)
     x = basis.doflocs
-    shaft = basis.get_dofs(mesh.boundaries["shaft"]).all()
-    eqs = []
-    if ends != "open":
-        g = flight_mesh.geometry
-        start = basis.get_dofs(mesh.boundaries["start"]).all()
-        end = basis.get_dofs(mesh.boundaries["end"]).all()
-        ext = float(flight_mesh.extent_rad)
-        slaves = match_periodic(x, start, end, ext, underside_z(g, ext), 1e-6 * float(np.ptp(mesh.p, axis=1).max()))
-        clamped = np.zeros(basis.N, dtype=bool)
-        clamped[shaft] = True
-        both = clamped[start] | clamped[slaves]
-        clamped[slaves[both]] = True
-        shaft = np.flatnonzero(clamped)
-        eqs = list(zip(start[~both], slaves[~both]))
-        rot = rotation_z(ext)
     lines = [
         "*HEADING",
         f"flightlife fem export: {spec.name} model as {quad.inp_type}, ends {ends}, SI units",
@@ -134,27 +119,13 @@ def write_inp(
     ]
     lines += [f"{i + 1}, {x[0, i]:.12e}, {x[1, i]:.12e}, {x[2, i]:.12e}" for i in range(basis.N)]
     lines += _element_lines(quad.inp_type, conn)
-    lines += [
-        "*MATERIAL, NAME=STEEL",
-        "*ELASTIC",
-        f"{material.youngs_modulus_pa:.6e}, {material.poisson_ratio:.6f}",
-        "*DENSITY",
-        f"{material.density_kg_per_m3:.6e}",
-        "*SOLID SECTION, ELSET=FLIGHT, MATERIAL=STEEL",
-        "*NSET, NSET=SHAFT",
-    ]
+    lines += _material_lines(material)
     ids = [str(i + 1) for i in shaft]
-    lines += [", ".join(ids[i : i + 16]) for i in range(0, len(ids), 16)]
+    lines += ["*NSET, NSET=SHAFT"] + [", ".join(ids[i : i + 16]) for i in range(0, len(ids), 16)]
     lines += ["*BOUNDARY", "SHAFT, 1, 3, 0.0"]
-    lines += _equation_lines(eqs, rot if eqs else None)
-    lines += ["*STEP", "*STATIC", "*CLOAD"]
+    lines += _equation_lines(eqs, rot)
     ff = f.reshape(-1, 3)
-    nz = np.nonzero(np.abs(ff) > 0)
-    lines += [f"{n + 1}, {d + 1}, {ccx_real(ff[n, d])}" for n, d in zip(*nz)]
-    lines += ["*NODE FILE", "U", "*EL FILE", "S", "*NODE PRINT, NSET=SHAFT", "RF"]
-    if print_displacements:
-        lines += ["*NODE PRINT, NSET=NALL", "U"]
-    lines += ["*END STEP", ""]
+    lines += _step_lines(ff, print_displacements)
     Path(path).write_text("\n".join(lines), encoding="ascii")
     return {
         "nodes": int(basis.N),
@@ -164,6 +135,51 @@ def write_inp(
         "equations": 3 * len(eqs),
         "clamped_nodes": int(shaft.size),
     }
+
+
+def _supports(
+    flight_mesh: FlightMeshLike, basis, ends: str
+) -> tuple[np.ndarray, list[tuple[int, int]], np.ndarray | None]:
+    """The clamped DOFs (the shaft's; with periodic ends also those paired with one), the periodic
+    (start, end) DOF pairs of the other ends and the rotation that maps a start DOF onto its end one."""
+    shaft = basis.get_dofs(flight_mesh.mesh.boundaries["shaft"]).all()
+    if ends == "open":
+        return shaft, [], None
+    mesh, x = flight_mesh.mesh, basis.doflocs
+    start = basis.get_dofs(mesh.boundaries["start"]).all()
+    end = basis.get_dofs(mesh.boundaries["end"]).all()
+    ext = float(flight_mesh.extent_rad)
+    tol_m = 1e-6 * float(np.ptp(mesh.p, axis=1).max())
+    slaves = match_periodic(x, start, end, ext, underside_z(flight_mesh.geometry, ext), tol_m)
+    clamped = np.zeros(basis.N, dtype=bool)
+    clamped[shaft] = True
+    both = clamped[start] | clamped[slaves]
+    clamped[slaves[both]] = True
+    return np.flatnonzero(clamped), list(zip(start[~both], slaves[~both])), rotation_z(ext)
+
+
+def _material_lines(material: Material) -> list[str]:
+    """``*MATERIAL`` (elastic constants, density) and the flight's solid section of it."""
+    return [
+        "*MATERIAL, NAME=STEEL",
+        "*ELASTIC",
+        f"{material.youngs_modulus_pa:.6e}, {material.poisson_ratio:.6f}",
+        "*DENSITY",
+        f"{material.density_kg_per_m3:.6e}",
+        "*SOLID SECTION, ELSET=FLIGHT, MATERIAL=STEEL",
+    ]
+
+
+def _step_lines(forces: np.ndarray, print_displacements: bool) -> list[str]:
+    """The static step: every nonzero nodal force component (``forces`` (N, 3)) as ``*CLOAD``, and the
+    outputs asked for (displacements and stresses to file, the shaft's reactions printed)."""
+    nz = np.nonzero(np.abs(forces) > 0)
+    lines = ["*STEP", "*STATIC", "*CLOAD"]
+    lines += [f"{n + 1}, {d + 1}, {ccx_real(forces[n, d])}" for n, d in zip(*nz)]
+    lines += ["*NODE FILE", "U", "*EL FILE", "S", "*NODE PRINT, NSET=SHAFT", "RF"]
+    if print_displacements:
+        lines += ["*NODE PRINT, NSET=NALL", "U"]
+    return lines + ["*END STEP", ""]
 
 
 def _element_lines(inp_type: str, conn: np.ndarray) -> list[str]:
@@ -179,9 +195,9 @@ def _element_lines(inp_type: str, conn: np.ndarray) -> list[str]:
     return lines
 
 
-def _equation_lines(eqs: list, rot) -> list[str]:
+def _equation_lines(eqs: list[tuple[int, int]], rot: np.ndarray | None) -> list[str]:
     """``*EQUATION``: each periodic pair's three components, the slave = rot @ the master."""
-    if not eqs:
+    if not eqs or rot is None:  # open ends: no pairs, no rotation
         return []
     lines = ["*EQUATION"]
     for m_, s_ in eqs:

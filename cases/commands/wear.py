@@ -163,7 +163,16 @@ def _fmt_time(s: float) -> str:
 
 
 def print_table(out: dict) -> None:
-    p = out["profile"]
+    """The :func:`summary` as text: the operating point, the radial profiles, the average rates."""
+    _print_operating_point(out)
+    print()
+    _print_profiles(out["profile"])
+    print()
+    _print_rates(out)
+
+
+def _print_operating_point(out: dict) -> None:
+    """The operating point, the model's choices, the fill case, the critical speeds, where it slides."""
     print(f"flightlife wear: {out['case']}")
     print(f"  operating point: {out['speed_rpm']:g} rpm, fill {out['fill']:g}, pitch {out['pitch_m'] * 1000:g} mm")
     m = out["model"]
@@ -188,9 +197,12 @@ def print_table(out: dict) -> None:
             f"bulk turns at {out['bulk_speed_ratio']:.3f} of the screw speed"
         )
     rs = out["sliding_from_radius_m"]
-    ra = p["r_m"][-1]
+    ra = out["profile"]["r_m"][-1]
     print("  sliding: " + ("none (below the critical speed everywhere)" if rs >= ra else f"r > {rs * 1000:.1f} mm"))
-    print()
+
+
+def _print_profiles(p: dict) -> None:
+    """The radial profiles, a row per radius."""
     print(
         f"  {'r [mm]':>7} {'k [mm]':>8} {'p_n [Pa]':>10} {'shear [Pa]':>11} {'v_slide [m/s]':>14} "
         f"{'hdot [m/s]':>11}  regime"
@@ -201,7 +213,10 @@ def print_table(out: dict) -> None:
             f"{p['shear_pa'][i]:11.1f} {p['sliding_speed_m_per_s'][i]:14.4f} {p['depth_rate_m_per_s'][i]:11.3e}  "
             f"{p['regime'][i]}"
         )
-    print()
+
+
+def _print_rates(out: dict) -> None:
+    """The average depth rates (and the duty schedule's), the first wear-through and the drive's lines."""
     yr = 8760 * SECONDS_PER_HOUR * 1000
     print(
         f"  average depth rate, area weighted over one pitch: {out['wear_rate_avg_m_per_s']:.4e} m/s "

@@ -167,16 +167,11 @@ def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirem
     for k, v in raw.items():
         if k not in REQUIREMENT_KEYS:
             raise CaseError(f"requirements.{k} = {v!r}: unknown key; allowed: {', '.join(REQUIREMENT_KEYS)}")
-    items = tuple(
-        Requirement(k, *LIMITS[k][:2], float(_number(k, v)), *LIMITS[k][2:]) for k, v in raw.items() if k in LIMITS
-    )
-    if not items:
-        raise CaseError(f"requirements = {dict(raw)!r}: no requirement; allowed at least one of {', '.join(LIMITS)}")
+    items = _limits(raw)
     objective = raw.get("objective", REQUIREMENT_KEYS["objective"].default)
     if objective not in OBJECTIVES:
         raise out_of_range("requirements.objective", objective, REQUIREMENT_KEYS["objective"].allowed())
-    q = raw.get("life_quantile")
-    q = None if q is None else float(_number("life_quantile", q))
+    q, keys, samples = _life_quantile(raw, objective, tuple(uncertain_keys))
     if q is not None:  # the life compared is the quantile's: say so wherever it is printed
         items = tuple(
             Requirement(r.key, r.quantity, r.sense, r.limit, r.unit, f"life at P{100 * q:g} of the prior")
@@ -184,13 +179,39 @@ def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirem
             else r
             for r in items
         )
+    return Requirements(
+        items=items,
+        life_quantile=q,
+        life_quantile_keys=keys,
+        life_samples=samples,
+        drive_efficiency=_drive_efficiency(raw, objective),
+        objective=objective,
+    )
+
+
+def _limits(raw: Mapping[str, Any]) -> tuple[Requirement, ...]:
+    """The table's limits, in table order (at least one)."""
+    items = tuple(
+        Requirement(k, *LIMITS[k][:2], float(_number(k, v)), *LIMITS[k][2:]) for k, v in raw.items() if k in LIMITS
+    )
+    if not items:
+        raise CaseError(f"requirements = {dict(raw)!r}: no requirement; allowed at least one of {', '.join(LIMITS)}")
+    return items
+
+
+def _life_quantile(
+    raw: Mapping[str, Any], objective: str, prior: tuple[str, ...]
+) -> tuple[float | None, tuple[str, ...], int]:
+    """(``life_quantile``, the prior's keys it draws on, the draws per quantile): the quantile only for
+    a life that is compared or ranked, and only over a prior the case has."""
+    q = raw.get("life_quantile")
+    q = None if q is None else float(_number("life_quantile", q))
     wants_life = "life_hours_min" in raw or objective == "life_hours"
     if q is not None and not wants_life:
         raise CaseError(
             f"requirements.life_quantile = {q!r}: allowed only with life_hours_min or "
             "objective = 'life_hours' (the quantile of which life?)"
         )
-    prior = tuple(uncertain_keys)
     if q is not None and not prior:
         raise CaseError(
             f"requirements.life_quantile = {q!r}: the case has no [uncertainty] prior to take it "
@@ -223,6 +244,11 @@ def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirem
         if "life_samples" in raw
         else REQUIREMENT_KEYS["life_samples"].default
     )
+    return q, tuple(keys), int(samples)
+
+
+def _drive_efficiency(raw: Mapping[str, Any], objective: str) -> float:
+    """``drive_efficiency`` (default 1), only where the standard's motor power is compared or ranked."""
     wants_std = "motor_power_kw" in raw or objective == "power_standard_kw"
     if "drive_efficiency" in raw and not wants_std:
         raise CaseError(
@@ -230,15 +256,7 @@ def parse_requirements(raw: Any, uncertain_keys: Iterable[str] = ()) -> Requirem
             "motor_power_kw or objective = 'power_standard_kw' (it sets the motor power the standard "
             "asks for)"
         )
-    eta = float(_number("drive_efficiency", raw["drive_efficiency"])) if "drive_efficiency" in raw else 1.0
-    return Requirements(
-        items=items,
-        life_quantile=q,
-        life_quantile_keys=tuple(keys),
-        life_samples=int(samples),
-        drive_efficiency=eta,
-        objective=objective,
-    )
+    return float(_number("drive_efficiency", raw["drive_efficiency"])) if "drive_efficiency" in raw else 1.0
 
 
 @dataclass(frozen=True)
