@@ -80,7 +80,8 @@ def readme_sentence(s: dict) -> str:
     return (
         f"The main job, `flightlife life {s['case']}` with every output, takes {s['job_over_floor']:.1f}x the "
         f'time of `python -c "import numpy, scipy.sparse, skfem"` as a whole process (median of {s["rounds"]} '
-        f"runs on {os.cpu_count()} cores; its life {s['life_total_s']:.2f} s, its outputs {s['outputs_s']:.2f} s) "
+        f"runs on {os.cpu_count()} cores at load {s['load_1min']:.1f}; its life {s['life_total_s']:.2f} s, its outputs "
+        f"{s['outputs_s']:.2f} s) "
         f"and solves the structure {s['structural_evaluations']} times ({solves}): only where a structural "
         "margin could trip, with its outputs as without."
     )
@@ -115,6 +116,7 @@ def main() -> int:
         "bytecode": args.bytecode,
         "floor_s": floor,
         "job_s": statistics.median(r["wall_s"] for r in jobs),
+        "load_1min": statistics.median(r["load_1min"] for r in rows),
         "life_total_s": statistics.median(r["life_total_s"] for r in jobs),
         "outputs_s": statistics.median(r["outputs_s"] for r in jobs),
         "job_over_floor": statistics.median(
