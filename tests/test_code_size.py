@@ -48,7 +48,6 @@ FORMAT_DEBT: dict[str, int] = {
     "class cases/life/step.py:Step": 206,
     "function cases/commands/sweep.py:add_arguments": 68,
     "function cases/commands/sweep.py:run": 69,
-    "function cases/entry/life.py:run_life": 73,
     "function cases/sweep/run.py:run_sweep": 72,
     "function fem/analysis.py:solve": 61,
     "function mesh/build.py:make_spec": 99,

@@ -15,10 +15,15 @@ import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..input.loader import Case, load_case, parse_override
 from ..life.results import LifePrediction
+
+if TYPE_CHECKING:
+    from ..scenes.models import ModelChoice
+    from ..scenes.selection import Estimate
+    from ..uncertainty.update import Restart
 
 
 @dataclass(frozen=True)
@@ -113,17 +118,12 @@ def run_life(
     """
     from ..life import predict_life
     from ..life.plan import life_plan
-    from ..scenes import comfort
     from ..scenes.models import ModelChoice
     from ..scenes.selection import choose
 
     case, texts = as_case(case, overrides)
     drive = drive_summary(case)  # before any work: a bad torque limit is one line, exit 2
-    restart = None
-    if inspection:  # issue 23: the rate that best explains every campaign; restart at its model state
-        from ..uncertainty.update import inspection_restart
-
-        restart = inspection_restart(case, inspection)
+    restart = _restart(case, inspection)
     pinned = ModelChoice.from_case(case, model=model) if model else None
     choice, model_error = choose(case, pinned)  # an estimate already when accuracy.target chose the model
     run_case = restart.case if restart is not None else case
@@ -134,26 +134,7 @@ def run_life(
         keep_fields=keep_fields,
         progress=progress,
     )
-    skipped = None
-    if model_error is None:  # a model the case pins: estimate its error only where the life depends on it
-        skipped = estimate_skipped(pred)
-        if skipped is None:
-            from ..scenes.selection import choose_estimated
-
-            model_error = choose_estimated(case, choice)
-    requirements = design_check(case, pred, restart is not None, choice)  # issue 25: [requirements]
-    plan = life_plan(case, pred, restart)  # issue 23: the replace-by hour at plan.risk, the next inspection
-    warnings = [
-        *(restart.warnings if restart is not None else ()),
-        *comfort.case_warnings(case),
-        *comfort.stress_warnings(case, _stresses(pred)),
-        *(comfort.model_error_warnings(model_error) if model_error is not None else []),
-    ]
-    inputs = {
-        "case_file": case.source if isinstance(case, Case) else str(case),
-        "overrides": texts,
-        "inspection": str(inspection) if inspection else None,
-    }
+    model_error, skipped = _model_error(case, pred, choice, model_error)
     return LifeResult(
         prediction=pred,
         case=case,
@@ -163,10 +144,53 @@ def run_life(
         model_error_skipped=skipped,
         drive=drive,
         restart=restart,
-        requirements=requirements,
-        plan=plan,
-        warnings=tuple(warnings),
-        inputs=inputs,
+        requirements=design_check(case, pred, restart is not None, choice),  # issue 25: [requirements]
+        plan=life_plan(case, pred, restart),  # issue 23: the replace-by hour at plan.risk, the next inspection
+        warnings=_warnings(case, pred, restart, model_error),
+        inputs={
+            "case_file": case.source if isinstance(case, Case) else str(case),
+            "overrides": texts,
+            "inspection": str(inspection) if inspection else None,
+        },
+    )
+
+
+def _restart(case: Case, inspection: str | Path | None) -> Restart | None:
+    """The inspections' restart (issue 23: the rate that best explains every campaign, and the model
+    state at it; ``cases.uncertainty.update.Restart``), or None without an inspection file."""
+    if not inspection:
+        return None
+    from ..uncertainty.update import inspection_restart
+
+    return inspection_restart(case, inspection)
+
+
+def _model_error(
+    case: Case, pred: LifePrediction, choice: ModelChoice, model_error: Estimate | None
+) -> tuple[Estimate | None, str | None]:
+    """(the model's error estimate, why it is skipped): the estimate the model choice made, else, for a
+    model the case pins, its estimate only where the life depends on it (:func:`estimate_skipped`)."""
+    if model_error is not None:
+        return model_error, None
+    skipped = estimate_skipped(pred)
+    if skipped is not None:
+        return None, skipped
+    from ..scenes.selection import choose_estimated
+
+    return choose_estimated(case, choice), None
+
+
+def _warnings(
+    case: Case, pred: LifePrediction, restart: Restart | None, model_error: Estimate | None
+) -> tuple[str, ...]:
+    """Every warning of the run, one line each: the restart's, the case's, the stresses' and the model error's."""
+    from ..scenes import comfort
+
+    return (
+        *(restart.warnings if restart is not None else ()),
+        *comfort.case_warnings(case),
+        *comfort.stress_warnings(case, _stresses(pred)),
+        *(comfort.model_error_warnings(model_error) if model_error is not None else []),
     )
 
 
