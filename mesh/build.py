@@ -87,6 +87,35 @@ def make_spec(
     circumferential_nodes=None,
 ) -> BuildSpec:
     """Validate the build parameters (one-line MeshError naming the field) and resolve defaults."""
+    extent_deg = _extent_deg(extent_deg, turns)
+    _check_options(start_deg, kind, engine, radial_grading, thickness_floor_m, hardfacing_thickness_m)
+    _check_extent(geom, profile, extent_deg, circumferential_elements)
+    ri, ra = geom.inner_radius_m, geom.outer_radius_m
+    extent = math.radians(extent_deg)
+    n_rad = _check_int("radial_elements", radial_elements, 1, 10000)
+    _check_grading(ri, ra, n_rad, radial_grading)
+    circumferential_elements, nodes = _nodes(
+        circumferential_nodes, circumferential_elements, engine, extent, extent_deg
+    )
+    return BuildSpec(
+        kind=kind,
+        extent_rad=extent,
+        start_rad=math.radians(start_deg),
+        radial_elements=n_rad,
+        circumferential_nodes=nodes,
+        circumferential_elements=resolve_circumferential(extent, circumferential_elements),
+        thickness_layers=_check_int("thickness_layers", thickness_layers, 1, 1000),
+        hardfacing_layers=(
+            0 if hardfacing_thickness_m is None else _check_int("hardfacing_layers", hardfacing_layers, 1, 1000)
+        ),
+        radial_grading=float(radial_grading),
+        thickness_floor_m=None if thickness_floor_m is None else float(thickness_floor_m),
+        engine=engine,
+    )
+
+
+def _extent_deg(extent_deg, turns) -> float:
+    """The extent in degrees: ``extent_deg``, or 360 ``turns`` (exactly one of them given)."""
     if (extent_deg is None) == (turns is None):
         raise bad("extent_deg", extent_deg, "exactly one of extent_deg or turns", f"turns = {turns!r}")
     if turns is not None:
@@ -99,6 +128,11 @@ def make_spec(
         or not (math.isfinite(extent_deg) and 0 < extent_deg <= MAX_EXTENT_DEG)
     ):
         raise bad("extent_deg", extent_deg, f"(0, {MAX_EXTENT_DEG:g}]")
+    return extent_deg
+
+
+def _check_options(start_deg, kind, engine, radial_grading, thickness_floor_m, hardfacing_thickness_m) -> None:
+    """The start angle, kind, engine, grading, floor and hardfacing thickness each in its range."""
     if not (isinstance(start_deg, (int, float)) and math.isfinite(start_deg)):
         raise bad("start_deg", start_deg, "a finite angle in degrees")
     if kind not in KINDS:
@@ -116,6 +150,10 @@ def make_spec(
             or not (math.isfinite(hardfacing_thickness_m) and hardfacing_thickness_m >= 0)
         ):
             raise bad("hardfacing_thickness_m", hardfacing_thickness_m, "[0, thickness), a profile, or None")
+
+
+def _check_extent(geom: FlightGeometry, profile: ThicknessProfile, extent_deg: float, circumferential_elements):
+    """The profile covers the flight, no element is wider than :data:`MAX_ELEMENT_DEG`, and turns do not overlap."""
     ri, ra = geom.inner_radius_m, geom.outer_radius_m
     if not profile.covers(ri, ra):
         raise bad(
@@ -123,7 +161,6 @@ def make_spec(
             (float(profile.radius_m[0]), float(profile.radius_m[-1])),
             f"samples spanning [{ri:g}, {ra:g}] m",
         )
-    extent = math.radians(extent_deg)
     if (
         circumferential_elements is not None
         and not isinstance(circumferential_elements, bool)
@@ -147,26 +184,6 @@ def make_spec(
                 tmax,
                 f"(0, {geom.pitch_m:g}) below the pitch when the flight has more than one turn (turns would overlap)",
             )
-    n_rad = _check_int("radial_elements", radial_elements, 1, 10000)
-    _check_grading(ri, ra, n_rad, radial_grading)
-    circumferential_elements, nodes = _nodes(
-        circumferential_nodes, circumferential_elements, engine, extent, extent_deg
-    )
-    return BuildSpec(
-        kind=kind,
-        extent_rad=extent,
-        start_rad=math.radians(start_deg),
-        radial_elements=n_rad,
-        circumferential_nodes=nodes,
-        circumferential_elements=resolve_circumferential(extent, circumferential_elements),
-        thickness_layers=_check_int("thickness_layers", thickness_layers, 1, 1000),
-        hardfacing_layers=(
-            0 if hardfacing_thickness_m is None else _check_int("hardfacing_layers", hardfacing_layers, 1, 1000)
-        ),
-        radial_grading=float(radial_grading),
-        thickness_floor_m=None if thickness_floor_m is None else float(thickness_floor_m),
-        engine=engine,
-    )
 
 
 def _check_grading(ri: float, ra: float, n_rad: int, radial_grading) -> None:
@@ -209,8 +226,8 @@ def _nodes(circumferential_nodes, circumferential_elements, engine: str, extent:
                 f"{nodes.size} values",
                 f"{nc + 1} increasing fractions of the extent from 0 to 1, at most {MAX_ELEMENT_DEG:g} deg apart",
             )
-        circumferential_elements, nodes = nc, tuple(float(v) for v in nodes)
-    return circumferential_elements, nodes
+        return nc, tuple(float(v) for v in nodes)
+    return circumferential_elements, None
 
 
 def _gentler_grading(g: float, n: int) -> float:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -25,7 +26,7 @@ class FlightMesh:
     of the kept radial nodes.
     """
 
-    mesh: object
+    mesh: Any  # skfem.MeshHex1 | skfem.MeshTet1 (skfem is untyped: Any to mypy)
     geometry: FlightGeometry
     profile: ThicknessProfile
     spec: BuildSpec

@@ -219,8 +219,8 @@ def hex_connectivity(n_radial_nodes: int, spec: BuildSpec) -> tuple[np.ndarray, 
     """Element-to-node array (8, n_el) in skfem order for the numbering of :func:`structured_index`,
     and the layer index of each element."""
     nr, nc, nk = n_radial_nodes, spec.circumferential_elements + 1, spec.layers + 1
-    je, ie, ke = np.meshgrid(np.arange(nc - 1), np.arange(nr - 1), np.arange(nk - 1), indexing="ij")
-    je, ie, ke = je.ravel(), ie.ravel(), ke.ravel()
+    jg, ig, kg = np.meshgrid(np.arange(nc - 1), np.arange(nr - 1), np.arange(nk - 1), indexing="ij")
+    je, ie, ke = jg.ravel(), ig.ravel(), kg.ravel()
     di, dj, dk = HEX_CORNERS.T
     node = ((je[None, :] + dj[:, None]) * nr + (ie[None, :] + di[:, None])) * nk + (ke[None, :] + dk[:, None])
     return node, ke

@@ -57,17 +57,8 @@ def morph(
     regenerated mesh is checked against the same limits.
     """
     hf = fm.hardfacing_thickness_m if hardfacing_thickness_m is KEEP else hardfacing_thickness_m
-    if (hf is None) != (fm.hardfacing_thickness_m is None):
-        raise MeshError(
-            f"hardfacing_thickness_m = {hf!r}: allowed only when the mesh has a hardfacing layer "
-            "(and required when it has one); regenerate with build_flight to change the layers"
-        )
+    _check_inputs(fm, new_profile, hf)
     geom, spec = fm.geometry, fm.spec
-    if not new_profile.covers(geom.inner_radius_m, geom.outer_radius_m):
-        raise MeshError(
-            f"ThicknessProfile.radius_m = {new_profile.radius_m[[0, -1]].tolist()!r}: "
-            f"allowed samples spanning [{geom.inner_radius_m:g}, {geom.outer_radius_m:g}] m"
-        )
     reason = ""
     try:
         radii, r_eff = radial_grid(geom, spec, new_profile)
@@ -81,7 +72,28 @@ def morph(
         return _moved(fm, new_profile, radii, heights, r_eff, hf, limits)
     if not regenerate:
         raise MeshError(f"morph: {reason}; allowed only with regenerate=True")
-    new = build_with_spec(geom, new_profile, spec, hf, origin="regenerated")
+    return _regenerated(fm, new_profile, hf, limits, reason)
+
+
+def _check_inputs(fm: FlightMesh, new_profile: ThicknessProfile, hf) -> None:
+    """The hardfacing given exactly when the mesh has its layer; the profile covering the flight."""
+    if (hf is None) != (fm.hardfacing_thickness_m is None):
+        raise MeshError(
+            f"hardfacing_thickness_m = {hf!r}: allowed only when the mesh has a hardfacing layer "
+            "(and required when it has one); regenerate with build_flight to change the layers"
+        )
+    geom = fm.geometry
+    if not new_profile.covers(geom.inner_radius_m, geom.outer_radius_m):
+        raise MeshError(
+            f"ThicknessProfile.radius_m = {new_profile.radius_m[[0, -1]].tolist()!r}: "
+            f"allowed samples spanning [{geom.inner_radius_m:g}, {geom.outer_radius_m:g}] m"
+        )
+
+
+def _regenerated(fm: FlightMesh, new_profile: ThicknessProfile, hf, limits: QualityLimits, reason: str) -> FlightMesh:
+    """A new mesh of ``fm``'s build parameters on ``new_profile`` (the morph could not keep the topology:
+    ``reason``), checked against ``limits``."""
+    new = build_with_spec(fm.geometry, new_profile, fm.spec, hf, origin="regenerated")
     if not _acceptable(new.quality, limits):
         raise MeshError(
             f"mesh quality: min scaled Jacobian = {new.quality.min_scaled_jacobian:.3g}, max aspect ratio = "

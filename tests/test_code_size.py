@@ -46,12 +46,7 @@ def test_the_measure_counts_lines_of_a_known_source(tmp_path):
 #: listed item that grew beyond its recorded size, and on a listed item back within its limit (stale).
 FORMAT_DEBT: dict[str, int] = {
     "class cases/life/step.py:Step": 206,
-    "function cases/commands/sweep.py:add_arguments": 68,
-    "function cases/commands/sweep.py:run": 69,
-    "function cases/sweep/run.py:run_sweep": 72,
     "function fem/analysis.py:solve": 61,
-    "function mesh/build.py:make_spec": 99,
-    "function mesh/morph.py:morph": 61,
     "module cases/life/step.py": 432,
     "module fem/analysis.py": 511,
     "module fem/solvers.py": 415,

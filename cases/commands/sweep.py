@@ -20,9 +20,16 @@ EPILOG = (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.epilog = EPILOG
+    _add_inputs(parser)
+    _add_execution(parser)
+    _add_outputs(parser)
+
+
+def _add_inputs(parser: argparse.ArgumentParser) -> None:
+    """The sweep file, its overrides, the design cap and the results folder."""
     from ..sweep.estimate import DEFAULT_MAX_DESIGNS
 
-    parser.epilog = EPILOG
     parser.add_argument("sweep", metavar="SWEEP", help="sweep file (.toml), e.g. cases/sweep_design_check.toml")
     parser.add_argument(
         "--set",
@@ -46,6 +53,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="results folder: DIR/results.sqlite, results.csv and the PNG plots; with [requirements] "
         "also ranked.csv, design_check.json, design_check.png (required unless --dry-run)",
     )
+
+
+def _add_execution(parser: argparse.ArgumentParser) -> None:
+    """Where and how the designs run: workers, scheduler, executor, resume, runner."""
     parser.add_argument(
         "--workers", type=int, default=None, metavar="N", help="local worker processes (default: all cores)"
     )
@@ -72,6 +83,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="function Case -> row (default: cases.life:run_design)",
     )
     parser.add_argument(
+        "--connect-timeout-s",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="give up on --scheduler after this many seconds (default 5)",
+    )
+
+
+def _add_outputs(parser: argparse.ArgumentParser) -> None:
+    """What is written and shown: the heat map's keys, plots, a dry run, quiet."""
+    parser.add_argument(
         "--map",
         default=None,
         metavar="KEY1,KEY2",
@@ -79,13 +101,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-plots", action="store_true", help="write the store only")
     parser.add_argument("--dry-run", action="store_true", help="validate the sweep and list its designs; run nothing")
-    parser.add_argument(
-        "--connect-timeout-s",
-        type=float,
-        default=5.0,
-        metavar="S",
-        help="give up on --scheduler after this many seconds (default 5)",
-    )
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
 
 
@@ -121,6 +136,12 @@ def run(args: argparse.Namespace) -> int:
             retry_errors=args.retry_errors,
             progress=not args.quiet,
         )
+    written = _write_outputs(args, sweep, result, map_keys)
+    return _report(args, result, written)
+
+
+def _write_outputs(args, sweep, result, map_keys) -> list:
+    """results.csv, the plots, a design check's files and report.html from the store; the plots written."""
     from ..report.design_check import write_results_csv
     from ..sweep.store import read_results
 
@@ -132,16 +153,23 @@ def run(args: argparse.Namespace) -> int:
 
         written = write_plots(df, sweep.swept_keys, args.out, map_keys)
     reqs = sweep.requirements
+    lines = None
     if reqs is not None:  # a design check: the ranked passing designs, the failures, the chart
         from ..report.design_check import report_lines, write_design_check
 
         dc, files = write_design_check(df, reqs, sweep.swept_keys, args.out, plots=not args.no_plots)
         written += [f for f in files if f.suffix == ".png"]
+        lines = report_lines(dc, reqs, sweep.swept_keys)
         if not args.quiet:
-            print("\n".join(report_lines(dc, reqs, sweep.swept_keys)))
+            print("\n".join(lines))
     from ..report.html import sweep_report  # issue 23: one self-contained HTML page of the sweep
 
-    sweep_report(args.out, sweep, df, written, report_lines(dc, reqs, sweep.swept_keys) if reqs is not None else None)
+    sweep_report(args.out, sweep, df, written, lines)
+    return written
+
+
+def _report(args, result, written: list) -> int:
+    """The run's summary line on stderr (not with -q) and the failed designs' count (always); the exit status."""
     if not args.quiet:
         rate = f"{result.designs_per_s:.3g} designs/s" if result.n_run else "nothing to run"
         print(
@@ -176,18 +204,18 @@ def _dry_run(args, sweep, backend) -> int:
     return 0
 
 
-def _map_keys(args, sweep) -> tuple[str, ...] | None:
+def _map_keys(args, sweep) -> tuple[str, str] | None:
     """``--map KEY1,KEY2``: two swept keys, or a one-line refusal."""
     from ..input.errors import CaseError
 
     if not args.map:
         return None
-    keys = tuple(s.strip() for s in args.map.split(","))
+    keys = [s.strip() for s in args.map.split(",")]
     if len(keys) != 2 or any(k not in sweep.swept_keys for k in keys):
         raise CaseError(
             f"--map = {args.map!r}: allowed two swept keys KEY1,KEY2 of {', '.join(sweep.swept_keys) or '(none)'}"
         )
-    return keys
+    return keys[0], keys[1]
 
 
 def _interrupt(signum, frame):

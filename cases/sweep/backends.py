@@ -23,7 +23,7 @@ from __future__ import annotations
 import logging
 import os
 import re
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Generator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
@@ -89,7 +89,7 @@ def check_address(address: str) -> None:
         )
 
 
-def _serial(tasks: Sequence[Mapping[str, Any]]) -> Iterator[dict[str, Any]]:
+def _serial(tasks: Sequence[Mapping[str, Any]]) -> Generator[dict[str, Any], None, None]:
     for task in tasks:
         yield run_task(task)
 
@@ -109,7 +109,7 @@ def _env(extra: Mapping[str, str]):
                 os.environ[k] = v
 
 
-def _processes(tasks: Sequence[Mapping[str, Any]], n: int) -> Iterator[dict[str, Any]]:
+def _processes(tasks: Sequence[Mapping[str, Any]], n: int) -> Generator[dict[str, Any], None, None]:
     with _env(BLAS_ENV):
         pool = ProcessPoolExecutor(
             max_workers=n, mp_context=get_context("spawn"), initializer=pin_blas_threads, initargs=(os.getpid(),)
@@ -159,7 +159,7 @@ def connect_client(backend: Backend):
     return Client(cluster), cluster
 
 
-def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]]:
+def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Generator[dict[str, Any], None, None]:
     from distributed import as_completed as dask_completed
 
     futures = client.map(run_task, list(tasks), pure=False)
@@ -190,7 +190,9 @@ def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Iterator[dict[str, Any]
         client.cancel([f for f in futures if not f.done()])
 
 
-def iter_rows(tasks: Sequence[Mapping[str, Any]], backend: Backend, client=None) -> Iterator[dict[str, Any]]:
+def iter_rows(
+    tasks: Sequence[Mapping[str, Any]], backend: Backend, client=None
+) -> Generator[dict[str, Any], None, None]:
     """Finished rows of ``tasks`` in completion order. ``client``: a connected Dask client."""
     if backend.kind == "serial" or not tasks:
         return _serial(tasks)

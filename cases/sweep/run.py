@@ -144,10 +144,34 @@ def run_sweep(
     check_out_dir(sweep, out, resume)
     todo = _todo(sweep, out, retry_errors)
     own = client is None
+    client, cluster = _connect(sweep, todo, backend, runner, client, progress)
+    try:
+        run = _run_in_store(sweep, out, backend, runner, client, progress, on_row, retry_errors)
+    finally:
+        if own and client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    n_tasks, n_ok, n_err, wall, n_failed = run
+    return SweepResult(
+        store_path=str(store.store_path(out)),
+        n_designs=len(sweep.designs),
+        n_skipped=len(sweep.designs) - n_tasks,
+        n_run=n_ok + n_err,
+        n_ok=n_ok,
+        n_error=n_err,
+        wall_s=wall,
+        n_failed=n_failed,
+    )
+
+
+def _connect(sweep: Sweep, todo: list, backend: Backend, runner, client, progress: bool) -> tuple:
+    """(client, cluster): a new Dask LocalCluster's (or the scheduler's) when the sweep runs on Dask without
+    a ``client`` of its own (a bad scheduler fails here, before any file); the plan announced."""
     cluster = None
     workers = 1 if backend.kind == "serial" else backend.n_workers
-    if backend.kind == "dask" and todo and own:
-        client, cluster = connect_client(backend)  # a bad scheduler fails here, before any file
+    if backend.kind == "dask" and todo and client is None:
+        client, cluster = connect_client(backend)
         if progress:
             workers = len(client.scheduler_info().get("workers", {}))
             print(f"flightlife sweep: {backend.describe()} ({workers} workers connected)", file=sys.stderr)
@@ -157,43 +181,34 @@ def run_sweep(
             f"{describe(len(todo), max(1, workers), runner == DEFAULT_RUNNER, [d.case for d in todo])}",
             file=sys.stderr,
         )
+    return client, cluster
+
+
+def _run_in_store(sweep: Sweep, out: Path, backend: Backend, runner, client, progress: bool, on_row, retry_errors):
+    """The store planned under its lock and every design still to run recorded: (tasks run, ok, errors,
+    wall time from the first submission, designs whose stored row is ``error``)."""
+    out.mkdir(parents=True, exist_ok=True)
+    lock = store.lock(out)  # one sweep per store at a time; released when this process ends
+    recovered = _salvage(store.store_path(out), len(sweep.designs))
+    conn = store.create(store.store_path(out))
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        lock = store.lock(out)  # one sweep per store at a time; released when this process ends
-        recovered = _salvage(store.store_path(out), len(sweep.designs))
-        conn = store.create(store.store_path(out))
-        try:
-            todo = _planned(conn, sweep, runner, recovered, retry_errors)
-            tasks = [
-                {"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source, "runner": runner}
-                for d in todo
-            ]
-            t0 = time.perf_counter()
-            n_ok, n_err = _record_rows(conn, tasks, backend, client, progress, on_row)
-            wall = time.perf_counter() - t0
-            status = store.ids_by_status(conn)
-            n_failed = sum(status.get(d.design_id) == "error" for d in sweep.designs)
-        finally:
-            try:
-                store.checkpoint(conn)  # also on Ctrl-C: results.sqlite alone holds every row
-            finally:
-                conn.close()
-                lock.close()
+        todo = _planned(conn, sweep, runner, recovered, retry_errors)
+        tasks = [
+            {"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source, "runner": runner}
+            for d in todo
+        ]
+        t0 = time.perf_counter()
+        n_ok, n_err = _record_rows(conn, tasks, backend, client, progress, on_row)
+        wall = time.perf_counter() - t0
+        status = store.ids_by_status(conn)
+        n_failed = sum(status.get(d.design_id) == "error" for d in sweep.designs)
     finally:
-        if own and client is not None:
-            client.close()
-        if cluster is not None:
-            cluster.close()
-    return SweepResult(
-        store_path=str(store.store_path(out)),
-        n_designs=len(sweep.designs),
-        n_skipped=len(sweep.designs) - len(tasks),
-        n_run=n_ok + n_err,
-        n_ok=n_ok,
-        n_error=n_err,
-        wall_s=wall,
-        n_failed=n_failed,
-    )
+        try:
+            store.checkpoint(conn)  # also on Ctrl-C: results.sqlite alone holds every row
+        finally:
+            conn.close()
+            lock.close()
+    return len(tasks), n_ok, n_err, wall, n_failed
 
 
 def _planned(conn, sweep: Sweep, runner, recovered: list, retry_errors: bool) -> list:
