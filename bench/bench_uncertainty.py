@@ -3,15 +3,22 @@
 Prints one JSON line per measured run::
 
     python bench/bench_uncertainty.py                      # 1,000 samples of cases/lx200.toml, 2 processes
+    python bench/bench_uncertainty.py --verify             # ... and every sample's full life, compared
+    python bench/bench_uncertainty.py --set jam.enabled=true --lives every
     python bench/bench_uncertainty.py --samples 64 --workers 1
     python bench/bench_uncertainty.py --k-only             # only K uncertain: one life for every sample
 
 Fields: ``samples`` (the distribution, A), ``samples_total`` (with the Saltelli design
-and the nominal case), ``groups`` and ``lives_run`` (the lives that actually ran: samples
-sharing their geometry keys share one life, ``cases.uncertainty.scaling``), ``wall_s``
-(the whole ``life_distribution`` call: planning, lives, statistics, Sobol' bootstrap),
-``lives_s`` (first submission to last row), ``s_per_life`` (lives_s x workers / lives_run)
-and ``target_met`` (wall_s <= 60). The BLAS pools are pinned to one thread in every process.
+and the nominal case), ``groups`` and ``lives_run`` (the full lives that actually ran: the
+surrogate's anchors and the nominal case, ``cases.uncertainty.lives``, or one per group of
+samples sharing their geometry keys with ``--lives every``), ``wall_s`` (the whole
+``life_distribution`` call: planning, lives, every sample's wear, the fit, statistics, Sobol'
+bootstrap), ``lives_s``, ``s_per_life`` (lives_s x workers / lives_run), ``import_floor_s``
+(the bare imports, fastest of three fresh processes, in the same run), ``floor_ratio`` and
+``target_met`` (wall_s <= 100 x the floor, issue 24 item 3), ``surrogate_error_estimate_rel``
+(the error the output states). With ``--verify``: every sample of A's full life (``run_samples``,
+no fit) and the relative error of the fitted P5 / P50 / P95 and of the worst life against it.
+The BLAS pools are pinned to one thread in every process.
 """
 
 from __future__ import annotations

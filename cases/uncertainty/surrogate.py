@@ -147,8 +147,8 @@ class Surrogate:
         """The relative life error the fit is stated with: the RMS over the anchors of a life whose fitted trips
         are each left out of their own fit (``life_loo_rms_rel_error``), or a larger geometric or nominal error
         measured. An estimate, not a bound: errors that are not systematic move the quantiles less (the default
-        case with the jam scene: 0.1 % against 0.5 %), errors gathered in a tail more (a steep tip deflection
-        limit, tests/test_uncertainty_surrogate.py: 3 % against 2 %)."""
+        case with the jam scene, 100 samples: P50 0.16 % against 0.52 %), errors gathered in a tail more (P5
+        there 0.85 %; a steep tip deflection limit, tests/test_uncertainty_surrogate.py: 3 % against 2 %)."""
         keys = ("life_loo_rms_rel_error", "geometric_max_rel_error_at_anchors", "nominal_rel_error")
         return max([float(self.checks[k]) for k in keys if k in self.checks] + [0.0])
 
