@@ -71,3 +71,28 @@ def test_an_exact_value_needs_no_solve_and_is_written():
     assert jam.is_exact(JamStructure(0.0, 0.0, 0.0, 0.001, 0))  # the lump passes the gap: every demand 0
     assert not jam.is_exact(JamStructure(1.0, 1.0, 1e-6, 0.001, 1, patch=object()))  # type: ignore[arg-type]
     assert not scenes.get("operating").is_exact(object())
+
+
+@pytest.mark.slow
+def test_the_jam_scene_rows_files_and_its_view_at_failure(tmp_path):
+    """With the jam scene on (it governs the default case, jam_patch_stress): its columns on its own solved
+    rows, zeros where the lump passes the gap (exact, no solve), a .vtu per solved row, and flight_3d.png
+    drawn from the jam's own solve at the governing trip."""
+    from cases.report.life import failure_view
+    from cases.report.paraview import write_pvd
+
+    case = load_case(LX200, ["jam.enabled=true"])
+    pred = predict_life(case, keep_fields=True)
+    assert pred.governing_criterion == "jam_patch_stress"
+    write_history(pred, tmp_path / "history.csv")
+    rows = list(csv.DictReader((tmp_path / "history.csv").open()))
+    jam_rows = [i for i, r in enumerate(rows) if r["solved_jam"] == "1"]
+    passing = [i for i in jam_rows if not pred.history[i].solved_in("jam")]  # exact: the lump passes the gap
+    assert passing and all(float(rows[i]["jam_patch_stress_pa"]) == 0.0 for i in passing)
+    assert all(rows[i]["jam_patch_stress_pa"] == "" for i, r in enumerate(rows) if r["solved_jam"] == "0")
+    written = write_pvd(pred, tmp_path, scene="jam")
+    assert sorted(written) == [i for i in jam_rows if i not in passing]
+    i, scene, view = failure_view(pred)
+    assert scene == "jam" and i == pred.failure_index() and pred.history[i].kind == "trip:jam_patch_stress"
+    assert float(rows[i]["margin_jam_patch_stress"]) == pytest.approx(0.0, abs=1e-6)
+    assert view.point_data["von_mises_pa"].max() > 0.5 * pred.history[i].result("jam").patch_stress_pa
