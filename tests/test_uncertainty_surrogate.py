@@ -116,3 +116,22 @@ def test_fitted_reruns_are_identical_for_the_same_seed(tmp_path):
         bodies.append(body)
     assert bodies[0]["surrogate"]["anchors"] and bodies[0]["cost"]["lives_run"] < 64
     assert bodies[0] == bodies[1]
+
+
+@pytest.mark.slow
+def test_cli_lives_option_chooses_the_fit_or_every_life(capsys):
+    import json
+
+    from cases.cli import main
+
+    bodies = {}
+    for lives in ("fitted", "every"):
+        argv = ["life", str(LX200), "--samples", "8", "--lives", lives, "--no-output", "--executor", "serial", "--json"]
+        assert main(argv) == 0
+        bodies[lives] = json.loads(capsys.readouterr().out)
+    fit, every = bodies["fitted"], bodies["every"]
+    assert fit["surrogate"]["anchors"] == 32 and fit["cost"]["lives_run"] == 33
+    assert every["surrogate"] is None and every["cost"]["lives_run"] == 9  # 8 samples and the nominal
+    for q in ("P5", "P50", "P95"):  # thickness governs: the fit's lives are the wear's own, exact
+        a, b = fit["statistics"]["quantiles"][q]["hours"], every["statistics"]["quantiles"][q]["hours"]
+        assert abs(a - b) <= 0.05

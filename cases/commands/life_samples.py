@@ -49,6 +49,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="points of the Sobol'-index design (a power of 2; default N / (2 + geometry keys))",
     )
     g.add_argument(
+        "--lives",
+        choices=("auto", "every", "fitted"),
+        default="auto",
+        help="auto (default): full lives at a few anchors and every sample's wear, the structural trips fitted "
+        "where that runs fewer lives (its measured error in the output); every: each geometry's full life",
+    )
+    g.add_argument(
         "--executor",
         choices=("processes", "dask", "serial"),
         default="processes",
@@ -87,6 +94,7 @@ def run(args: argparse.Namespace, case) -> int:
             by=args.by,
             seed=args.seed,
             sobol_samples=args.sobol_samples,
+            lives=args.lives,
             work_dir=work,
             backend=backend,
             resume=args.resume,

@@ -66,6 +66,7 @@ def run_life_samples(
     by: Iterable[float] = (),
     seed: int = 0,
     sobol_samples: int | None = None,
+    lives: str = "auto",
     work_dir: str | Path | None = None,
     backend=None,
     resume: bool = False,
@@ -74,7 +75,8 @@ def run_life_samples(
     """The life of ``case`` as a distribution of ``samples`` draws (``by``: hours of P(fail by H)), or with
     ``inspection`` the remaining life from the latest inspection; the lives' store in ``work_dir``
     (default a temporary folder, removed), run on ``backend`` (``cases.sweep.Backend``, default local
-    processes), continued with ``resume``."""
+    processes), continued with ``resume``; ``lives``: ``cases.uncertainty.lives`` (the distribution's full
+    lives: ``auto``, ``every``, ``fitted``)."""
     from ..sweep import Backend
     from ..uncertainty.analysis import uncertain_keys
 
@@ -100,13 +102,16 @@ def run_life_samples(
     try:
         if data is not None:
             return _update(case, unc, data, {"case_file": case_file, "inspection": str(inspection)}, **opts)
-        return _distribution(case, {"case_file": case_file, "overrides": texts}, sobol_samples=sobol_samples, **opts)
+        head = {"case_file": case_file, "overrides": texts}
+        return _distribution(case, head, sobol_samples=sobol_samples, lives=lives, **opts)
     finally:
         if work_dir is None:
             shutil.rmtree(work, ignore_errors=True)
 
 
-def _distribution(case, head: dict, *, n, seed, by, work, backend, resume, progress, sobol_samples) -> SamplesResult:
+def _distribution(
+    case, head: dict, *, n, seed, by, work, backend, resume, progress, sobol_samples, lives="auto"
+) -> SamplesResult:
     from ..uncertainty.analysis import life_distribution
 
     dist = life_distribution(
@@ -119,6 +124,7 @@ def _distribution(case, head: dict, *, n, seed, by, work, backend, resume, progr
         resume=resume,
         progress=progress,
         n_sobol=sobol_samples,
+        lives=lives,
     )
     body = {**head, **dist.summary()}
     lives = [
