@@ -3,7 +3,8 @@
 history, ParaView files and plots: ``write_outputs``), ``html`` (the one self-contained ``report.html``
 of a life, ``--samples`` or sweep run), ``trend_plot`` (the thickness trend with the readings),
 ``sweep_plots`` and ``samples_plots`` (a sweep's and a distribution's figures), ``design_check`` (a
-design check's answer and files) and ``study`` (error against cost of the model ladder).
+design check's answer and files), ``study`` (error against cost of the model ladder) and ``study_outputs``
+(its files).
 
 Above the life loop, the sweeps, the uncertainty and the entries; below the commands. Before issue 21
 item 5 ``cases.report`` was the HTML module: its names still resolve here, with a DeprecationWarning

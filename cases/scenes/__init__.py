@@ -5,8 +5,9 @@ lump at the drive's torque limit on the worn edge, ``cases.scenes.jam``). A new 
 with a :class:`Scene` and one :func:`register` call; the life loop, the model choice, the screening,
 the results and ``flightlife stress --scene`` read the scenes from here and name none.
 
-What the scenes are built of lives here too: ``models`` (the structural model ladder), ``jam_model``
-(the jam's open turn), ``drive`` (the torque limit, the jam's load), ``selection`` (the model choice),
+What the scenes are built of lives here too: ``models`` (the structural model ladder), ``ladder`` (its
+rungs and levels), ``jam_model`` (the jam's open turn), ``drive`` (the torque limit, the jam's load),
+``selection`` (the model choice),
 ``screening`` (the bounds), ``limits``, ``budget`` (a model's cost before it is built) and ``comfort``.
 """
 
