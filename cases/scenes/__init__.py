@@ -7,8 +7,8 @@ the results and ``flightlife stress --scene`` read the scenes from here and name
 
 What the scenes are built of lives here too: ``models`` (the structural model ladder), ``ladder`` (its
 rungs and levels), ``jam_model`` (the jam's open turn), ``drive`` (the torque limit, the jam's load),
-``selection`` (the model choice),
-``screening`` (the bounds), ``limits``, ``budget`` (a model's cost before it is built) and ``comfort``.
+``selection`` (the model choice), ``screening`` (the bounds), ``limits``, ``budget`` (a model's cost before
+it is built) and ``comfort``.
 """
 
 from __future__ import annotations
