@@ -44,26 +44,14 @@ def write_outputs(
         primary = scenes.primary().name
         fy = (extra.get("case") or {}).get("material", {}).get("yield_strength_pa")  # past yield marked
         own: list[Callable[[], object]] = [partial(write_history, pred, d / "history.csv")]
+        side: list[Callable[[], object]] = []
         for scene in pred.scene_solves:  # every scene: its ParaView series and its margins plot
-            own.append(
-                partial(
-                    write_pvd,
-                    pred,
-                    d,
-                    scene=scene,
-                    meshes={shown[0]: shown[2]} if shown is not None and shown[1] == scene else None,
-                )
-            )
-            own.append(
-                partial(
-                    plot_margins,
-                    pred,
-                    d / ("margins.png" if scene == primary else f"margins_{scene}.png"),
-                    scene=scene,
-                    yield_pa=fy,
-                )
-            )
-        side: list[Callable[[], object]] = [partial(plot_thickness, pred, d / "thickness.png")]
+            mesh = {shown[0]: shown[2]} if shown is not None and shown[1] == scene else None
+            own.append(partial(write_pvd, pred, d, scene=scene, meshes=mesh))
+            name = "margins.png" if scene == primary else f"margins_{scene}.png"
+            # the first scene's plot here, every other's beside: the two sides about even with the jam scene on
+            (own if scene == primary else side).append(partial(plot_margins, pred, d / name, scene=scene, yield_pa=fy))
+        own.append(partial(plot_thickness, pred, d / "thickness.png"))
         if shown is not None:
             side.append(partial(draw_failure, pred, shown, d / "flight_3d.png"))
         if run_case is not None:  # the trend with the readings, the band and the plan's hours
