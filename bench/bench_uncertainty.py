@@ -16,8 +16,10 @@ samples sharing their geometry keys with ``--lives every``), ``wall_s`` (the who
 bootstrap), ``lives_s``, ``s_per_life`` (lives_s x workers / lives_run), ``import_floor_s``
 (the bare imports, fastest of three fresh processes, in the same run), ``floor_ratio`` and
 ``target_met`` (wall_s <= 100 x the floor, issue 24 item 3), ``surrogate_error_estimate_rel``
-(the error the output states). With ``--verify``: every sample of A's full life (``run_samples``,
-no fit) and the relative error of the fitted P5 / P50 / P95 and of the worst life against it.
+(the fit's error the output states), ``band_lives`` / ``band_rounds`` / ``bound_rel`` /
+``band_max_rel_error`` (the full lives about each quantile, ``cases.uncertainty.bands``). With
+``--verify``: every sample of A's full life (``run_samples``, no fit) and the relative error of the
+distribution's P(plan.risk) / P5 / P50 / P95 and of its worst life against it.
 The BLAS pools are pinned to one thread in every process.
 """
 
@@ -68,7 +70,7 @@ def verify(case, dist, a, out_dir: Path) -> dict:
     got = dist.lives()
     err = {f"P{round(100 * p)}_rel_error": abs(float(np.quantile(got, p, method="inverted_cdf"))
                                                / float(np.quantile(full, p, method="inverted_cdf")) - 1.0)
-           for p in (0.05, 0.5, 0.95)}
+           for p in (case["plan.risk"], 0.05, 0.5, 0.95)}
     return {"verify_lives_run": out["run"], "verify_wall_s": round(time.perf_counter() - t0, 2),
             "verify_max_life_rel_error": float(np.max(np.abs(got / full - 1.0))), **err}
 
@@ -81,7 +83,7 @@ def main() -> None:
     ap.add_argument("--executor", default="processes", choices=("processes", "dask", "serial"))
     ap.add_argument("--runner", default="cases.life:run_design")
     ap.add_argument("--k-only", action="store_true", help="only wear.coefficient uncertain")
-    ap.add_argument("--lives", default="auto", choices=("auto", "every", "fitted"),
+    ap.add_argument("--lives", default="auto", choices=("auto", "every", "fitted", "fit-only"),
                     help="cases.uncertainty.lives: every group's full life, or full lives at anchors and a fit")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="case overrides (jam.enabled=true)")
     ap.add_argument("--verify", action="store_true",
@@ -106,6 +108,7 @@ def main() -> None:
         check = verify(case, dist, a, Path(tmp) / "every") if a.verify else {}
     c = dist.cost
     q = dist.statistics["quantiles"]
+    band = (dist.surrogate or {}).get("exact_quantiles") or {}
     print(json.dumps({
         "bench": "uncertainty", "case": Path(a.case).name, "k_only": a.k_only, "runner": a.runner,
         "executor": a.executor, "workers": a.workers, "samples": a.samples,
@@ -115,7 +118,10 @@ def main() -> None:
         "P5_h": q["P5"]["hours"], "P50_h": q["P50"]["hours"], "P95_h": q["P95"]["hours"],
         "import_floor_s": round(floor, 3), "floor_ratio": round(wall / floor, 1),
         "target_met": wall <= 100.0 * floor, "overrides": a.set,
-        "surrogate_error_estimate_rel": (dist.surrogate or {}).get("life_error_estimate_rel"), **check,
+        "surrogate_error_estimate_rel": (dist.surrogate or {}).get("life_error_estimate_rel"),
+        "band_lives": band.get("band_lives"), "band_rounds": band.get("rounds"), "bound_rel": band.get("bound_rel"),
+        "bound_widened_to_log": band.get("bound_widened_to_log"), "band_max_rel_error": band.get("band_max_rel_error"),
+        **check,
         "python": platform.python_version(), "machine": platform.machine(),
         "load_avg_1min": os.getloadavg()[0]}))
 

@@ -83,9 +83,10 @@ def test_default_case_quantiles_agree_with_full_lives(tmp_path):
 def test_structural_criterion_governing_error_is_measured_and_reported(tmp_path):
     """Tip deflection governs (its limit 3 um, 1.5x the new flight's), its trip a steep function of the load:
     the fit's quantile error here is several per cent, and the output's measured estimate says so (within a
-    factor 3 of the error against full lives)."""
+    factor 3 of the error against full lives). The fit alone (lives='fit-only'; with the band's full lives the
+    quantiles are exact: tests/test_uncertainty_bands.py)."""
     case = load_case(LX200, ["failure.max_tip_deflection_m=3e-6"])
-    dist = life_distribution(case, 48, seed=1, out_dir=tmp_path / "fit", lives="fitted")
+    dist = life_distribution(case, 48, seed=1, out_dir=tmp_path / "fit", lives="fit-only")
     assert dist.statistics["governing_share"].get("tip_deflection", 0.0) >= 0.5
     full = _full_lives(case, dist, tmp_path)
     measured = max(_quantile_errors(dist.lives(), full))

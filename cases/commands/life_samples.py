@@ -50,10 +50,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--lives",
-        choices=("auto", "every", "fitted"),
+        choices=("auto", "every", "fitted", "fit-only"),
         default="auto",
         help="auto (default): full lives at a few anchors and every sample's wear, the structural trips fitted "
-        "where that runs fewer lives (its measured error in the output); every: each geometry's full life",
+        "where that runs fewer lives, and full lives for the samples the fit cannot place about each quantile "
+        "(P1 or plan.risk, P5, P50, P95: the full lives' own, the bound in the output); fitted: that always; "
+        "fit-only: no band lives (the fit's measured error in the output); every: each geometry's full life",
     )
     g.add_argument(
         "--executor",

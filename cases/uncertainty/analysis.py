@@ -27,6 +27,7 @@ from .sampling import Design, make_design, marginal_error, pow2_floor
 from .scaling import rate_exponents
 from .statistics import (
     MIN_SOBOL_POINTS,
+    QUANTILES,
     life_statistics,
     lives_array,
     points_for_interval,
@@ -119,7 +120,8 @@ def life_distribution(
     values = sample_table(case, unc, des, sobol_on)
     run = {"backend": backend, "runner": runner, "resume": resume, "progress": progress}
     if choose(case, des.keys, values, lives, anchors or default_anchors(geometry_keys(case, unc))):
-        out = fitted_lives(case, unc, values, out_dir, anchors=anchors, seed=seed, **run)
+        exact = None if lives == "fit-only" else (des.n, (*QUANTILES, case["plan.risk"]))
+        out = fitted_lives(case, unc, values, out_dir, anchors=anchors, seed=seed, exact=exact, **run)
     else:
         out = run_samples(case, des.keys, values, out_dir, **run)
     rows = out["rows"]

@@ -4,6 +4,9 @@
 the rate keys scaled exactly, ``scaling``). ``fitted``: full lives only at the surrogate's anchors
 and the nominal case (``surrogate``: the wear, the geometric criteria and the rate keys exact for
 every sample, ``wear_trips``; the structural trip times fitted, their error measured and reported).
+Then the reported quantiles (P5, P50, P95 and ``plan.risk``'s) are made the full lives' own: full lives
+for the samples the fit cannot place on their side of each quantile within a measured bound (``bands``;
+``surrogate.exact_quantiles`` says how many, the bound and the worst error seen); ``fit-only`` skips them.
 ``auto`` (the default) fits where that runs fewer lives: when the samples have more geometry groups
 than the anchors and the nominal case. The fit's measured errors are in the summary (``surrogate``);
 ``every`` runs the full lives to compare (``bench/bench_uncertainty.py --verify``).
@@ -11,6 +14,7 @@ than the anchors and the nominal case. The fit's measured errors are in the summ
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -21,13 +25,15 @@ import numpy as np
 from ..input.distributions import Uncertain
 from ..input.errors import CaseError
 from ..input.loader import Case
+from .bands import SAFETY, Bounds, exact_quantiles
 from .run import run_samples
 from .scaling import group_samples
+from .statistics import lives_array
 from .surrogate import anchor_values, default_anchors, fit, geometry_columns
 from .wear_trips import wear_trips
 
 #: What ``lives`` allows.
-LIVES = ("auto", "every", "fitted")
+LIVES = ("auto", "every", "fitted", "fit-only")
 
 
 def choose(case: Case, keys: Sequence[str], values: np.ndarray, lives: str, anchors: int) -> bool:
@@ -35,7 +41,7 @@ def choose(case: Case, keys: Sequence[str], values: np.ndarray, lives: str, anch
     if lives not in LIVES:
         raise CaseError(f"lives = {lives!r}: allowed one of {', '.join(LIVES)}")
     if lives != "auto":
-        return lives == "fitted"
+        return lives != "every"
     return len(group_samples(case.deterministic(), keys, values)) > anchors + 1
 
 
@@ -47,10 +53,13 @@ def fitted_lives(
     *,
     anchors: int | None = None,
     seed: int = 0,
+    exact: tuple[int, Sequence[float]] | None = None,
     **run: Any,
 ) -> dict[str, Any]:
     """``run.run_samples``' answer for ``values`` (n, d; its last row the nominal case, whose full life is its
-    row) from full lives at the anchors only, plus ``surrogate``: the fit's summary (its measured errors)."""
+    row) from full lives at the anchors only, plus ``surrogate``: the fit's summary (its measured errors).
+    ``exact`` = (n_a, quantiles): those quantiles of the first n_a rows made the full lives' (``bands``: the
+    band's full lives in their rows, ``surrogate.exact_quantiles`` says how many)."""
     base = case.deterministic()
     keys = tuple(u.key for u in uncertain)
     m = anchors or default_anchors(len(geometry_columns(base, keys)))
@@ -63,4 +72,42 @@ def fitted_lives(
     sur = fit(base, keys, anc, full[:m], wear_anc, nominal=(values[-1:], full[-1], wear_rest.take(slice(-1, None))))
     summary = {**sur.summary(), "wear_models": wear_all.models, "wear_sharing_rel_error": wear_all.sharing_rel_error}
     rows = sur.rows(values[:-1], wear_rest.take(slice(0, -1))) + [full[-1]]
-    return {**out, "rows": rows, "seconds": out["seconds"] + time.perf_counter() - t0, "surrogate": summary}
+    ran = out["run"]
+    if exact is not None:
+        n_a, qs = exact
+        got, summary["exact_quantiles"] = _band_lives(
+            case, sur, values[:n_a], wear_rest.take(slice(0, n_a)), qs, Path(out_dir), run
+        )
+        for i, row in got.items():
+            rows[i] = row
+        ran += len(got)
+    return {**out, "rows": rows, "run": ran, "seconds": out["seconds"] + time.perf_counter() - t0, "surrogate": summary}
+
+
+def _band_lives(case: Case, sur, values: np.ndarray, wear, quantiles: Sequence[float], out_dir: Path, run: dict):
+    """The full lives ``bands.exact_quantiles`` asks for ({row: its full row}) and its summary."""
+    trips = sur.trips(values, wear)
+    geo = [t for c, t in trips.items() if c in wear.trips]
+    struct = [t for c, t in trips.items() if c not in wear.trips]
+    inf = np.full(values.shape[0], np.inf)
+    bounds = Bounds(
+        np.minimum.reduce(geo) if geo else inf, np.minimum.reduce(struct) if struct else inf, case["life.max_hours"]
+    )
+    got: dict[int, dict[str, Any]] = {}
+
+    def run_full(idx: np.ndarray) -> np.ndarray:
+        keys = sur.keys
+        res = run_samples(case, keys, values[idx], out_dir / f"band-{len(got)}", **run)
+        got.update(zip(idx.tolist(), res["rows"]))
+        return lives_array(res["rows"])[0]
+
+    summary = exact_quantiles(bounds, error_bound(sur), quantiles, run_full, case["life.tolerance_hours"])
+    return got, summary
+
+
+def error_bound(sur) -> float:
+    """eps of ``bands``: ``bands.SAFETY`` x the largest leave-one-out log error of a fitted trip, or the
+    nominal life's log error if larger."""
+    loo = [float(np.max(np.abs(np.log1p(f.loo_rel)))) for f in sur.fits if f.coef is not None and f.loo_rel.size]
+    nominal = float(sur.checks.get("nominal_rel_error", 0.0))
+    return SAFETY * max([*loo, math.log1p(nominal) if math.isfinite(nominal) else math.inf, 0.0])
