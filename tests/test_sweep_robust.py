@@ -126,8 +126,8 @@ def test_count_and_estimate_printed_before_the_run(tmp_path, capsys):
 def test_estimate_of_the_default_runner():
     from cases.sweep.estimate import describe
 
-    # 96 designs x (14 ms planning + 0.1 s / 2 workers) = 6.1 s
-    assert describe(96, 2) == "about 6 s on 2 workers, 4.3 MB in the driver"
+    # 96 designs x (3 ms planning + 0.1 s / 2 workers) = 5.1 s
+    assert describe(96, 2) == "about 5 s on 2 workers, 4.3 MB in the driver"
 
 
 # ---------------------------------------------------------------- --set

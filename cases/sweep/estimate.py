@@ -11,8 +11,9 @@ and a model's memory and time):
   start-up, planning and store included, from the 1,000-design
   ``bench/sweep_design_check_1000.toml`` on 2 workers of an idle machine. A machine loaded by
   other jobs takes several times longer.
-- :data:`PLAN_SECONDS_PER_DESIGN`: validating a design and its throughput estimate in the
-  driver, 14 ms (1,000-design grid).
+- :data:`PLAN_SECONDS_PER_DESIGN`: validating a design and planning its store row in the driver,
+  3 ms (the 1,000 designs of ``bench/sweep_grid_1000.toml``: 2.9 s at load 7.9, 2026-12-23; it was
+  14 ms while the driver also computed each throughput estimate, which the workers now do, issue 24).
 - :data:`BYTES_PER_DESIGN`: the driver's memory per design (validated case, planned store
   row, task), 45 kB (``tracemalloc`` over a 1,000-design grid: 5.6 kB loading, 39 kB
   planning).
@@ -50,7 +51,7 @@ from typing import Any
 DEFAULT_MAX_DESIGNS = 10_000
 
 SECONDS_PER_DESIGN = 0.1
-PLAN_SECONDS_PER_DESIGN = 0.014
+PLAN_SECONDS_PER_DESIGN = 0.003
 BYTES_PER_DESIGN = 45_000
 JAM_SECONDS_PER_DESIGN = 0.85
 #: the jam mesh JAM_SECONDS_PER_DESIGN was measured on (the default 8 x 2, 3 per patch half-width)
