@@ -112,6 +112,7 @@ def main() -> int:
         summary[f"process_{name}_s"] = med("process", name, "wall_s")
         summary[f"compute_{name}_s"] = med("compute", name, "seconds")
         summary[f"process_{name}_over_floor"] = summary[f"process_{name}_s"] / summary["floor_s"]
+        summary[f"compute_{name}_over_floor"] = summary[f"compute_{name}_s"] / summary["floor_s"]
     if "other" in trees:
         summary["process_ratio_this_over_other"] = statistics.median(
             a["wall_s"] / b["wall_s"] for a, b in zip(

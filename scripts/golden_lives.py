@@ -24,6 +24,8 @@ VARIANTS = {
     "jam_off": ["jam.enabled=false"],
     "jam_on": ["jam.enabled=true"],
     "paper_jam_on": ["jam.enabled=true", "model.kinematics=paper"],
+    # every criterion's trip located, as before issue 24 (the run goes on after the governing trip)
+    "jam_on_all_trips": ["jam.enabled=true", "life.locate_all_trips=true"],
 }
 
 
@@ -35,6 +37,7 @@ def record(case_file: str, overrides: list[str]) -> dict:
     pred = predict_life(load_case(str(ROOT / "cases" / case_file), overrides))
     return {"life_hours": pred.life_hours, "governing_criterion": pred.governing_criterion,
             "trip_hours": {n: c.trip_hours for n, c in pred.criteria.items()},
+            "not_before_hours": {n: c.not_before_hours for n, c in pred.criteria.items()},
             "structural_evaluations": pred.evaluations, "scene_solves": dict(pred.scene_solves),
             "stop_reason": pred.stop_reason}
 

@@ -27,7 +27,7 @@ def _case(*sets):
 
 
 def test_a_default_design_is_one_default_life():
-    assert estimate.design_seconds(_case()) == estimate.SECONDS_PER_DESIGN
+    assert estimate.design_seconds(_case("jam.enabled=false")) == estimate.SECONDS_PER_DESIGN
 
 
 def test_the_jam_scene_adds_its_measured_seconds_at_the_mesh_they_were_measured_on():
@@ -64,7 +64,7 @@ def test_the_dry_run_of_a_jam_sweep_is_near_its_measured_time(capsys):
     with_jam, text = _dry_run_seconds(capsys, "jam.enabled=true")
     assert "(10 with the jam scene)" in text
     assert 0.5 * MEASURED_JAM_S <= with_jam <= 2.0 * MEASURED_JAM_S  # before: "about 1 s"
-    without, text = _dry_run_seconds(capsys)
+    without, text = _dry_run_seconds(capsys, "jam.enabled=false")
     assert "jam scene" not in text and without <= 0.5 * with_jam
     assert without <= 2.0 * MEASURED_S
 

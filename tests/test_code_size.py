@@ -45,9 +45,7 @@ def test_the_measure_counts_lines_of_a_known_source(tmp_path):
 #: off); the list must reach zero. The test fails on anything over its limit that is not listed, on a
 #: listed item that grew beyond its recorded size, and on a listed item back within its limit (stale).
 FORMAT_DEBT: dict[str, int] = {
-    "class cases/life/step.py:Step": 206,
     "function fem/analysis.py:solve": 61,
-    "module cases/life/step.py": 432,
     "module fem/analysis.py": 511,
     "module fem/solvers.py": 415,
 }

@@ -39,7 +39,9 @@ K95 = math.exp(math.log(3.0) / 1.959963984540054 * 1.6448536269514722)
 
 def _base_case(tmp_path):
     p = tmp_path / "lx200_prior.toml"
-    p.write_text(f'base = "{(ROOT / "cases" / "lx200.toml").as_posix()}"\n' + PRIOR)
+    # the jam scene off in the lives (on by default since issue 24): the table below was set on the operating
+    # scene's lives; the jam_margin requirement solves the jam on the new flight either way
+    p.write_text(f'base = "{(ROOT / "cases" / "lx200.toml").as_posix()}"\n[jam]\nenabled = false\n' + PRIOR)
     return p
 
 

@@ -21,7 +21,8 @@ LX200 = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    case = load_case(LX200, ["jam.enabled=false"])
+    # every trip located (the run goes on past the life, issue 24): solved rows on both sides of it
+    case = load_case(LX200, ["jam.enabled=false", "life.locate_all_trips=true"])
     pred = predict_life(case, keep_fields=True)
     path = tmp_path_factory.mktemp("history") / "history.csv"
     write_history(pred, path)
@@ -81,7 +82,8 @@ def test_the_jam_scene_rows_files_and_its_view_at_failure(tmp_path):
     from cases.report.life import failure_view
     from cases.report.paraview import write_pvd
 
-    case = load_case(LX200, ["jam.enabled=true"])
+    # every trip located (the run goes on past the life, issue 24): the rows where the lump passes the gap
+    case = load_case(LX200, ["jam.enabled=true", "life.locate_all_trips=true"])
     pred = predict_life(case, keep_fields=True)
     assert pred.governing_criterion == "jam_patch_stress"
     write_history(pred, tmp_path / "history.csv")

@@ -17,11 +17,14 @@ from fem import kirchhoff_coefficients
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 LX200 = CASES / "lx200.toml"
+#: The operating scene alone (the jam scene, on by default since issue 24, governs lx200 earlier): the
+#: wear and structure physics these tests check
+NO_JAM = ["jam.enabled=false"]
 
 
 @pytest.fixture(scope="module")
 def default_run():
-    case = load_case(LX200)
+    case = load_case(LX200, NO_JAM)
     return case, predict_life(case)
 
 
@@ -68,11 +71,13 @@ def test_default_case_outputs_are_consistent(tmp_path):
     life = summary["life_hours"]
     assert summary["criteria"][gov]["trip_hours"] == life
     assert set(summary["criteria"]) == {"weld_stress", "peak_stress", "thickness", "edge_recession",
-                                        "tip_deflection"}
+                                        "tip_deflection", "jam_patch_stress", "jam_weld_stress"}
     assert summary["case"]["flight"]["pitch_m"] == 0.15 and summary["versions"]["scikit-fem"]
     rows = list(csv.DictReader((out / "history.csv").open()))
-    h = np.array([float(r["hours"]) for r in rows])
-    m = np.array([float(r[f"margin_{gov}"]) for r in rows])
+    # a structural margin (the jam's governs the default since issue 24) only on its scene's solved rows
+    solved = [r for r in rows if r[f"margin_{gov}"] != ""]
+    h = np.array([float(r["hours"]) for r in solved])
+    m = np.array([float(r[f"margin_{gov}"]) for r in solved])
     # the zero crossing of the governing margin, by linear interpolation of history.csv
     i = int(np.flatnonzero(m <= 0.0)[0])
     root = h[i] if m[i] == 0.0 else h[i - 1] + (h[i] - h[i - 1]) * m[i - 1] / (m[i - 1] - m[i])
@@ -154,7 +159,7 @@ def test_hardfaced_variant_outlives_plain_by_the_hardness_ratio(default_run):
     """The edge wears through the 3 mm overlay H_hf / H_base times slower, then the base
     metal at the plain rate: L_hf = L (h/a * H_hf/H_base + (a - h)/a), a = 4 mm allowance."""
     case, pred = default_run
-    hf = load_case(CASES / "lx200_hardfaced.toml")
+    hf = load_case(CASES / "lx200_hardfaced.toml", NO_JAM)
     assert hf["hardfacing.enabled"] and hf["flight.pitch_m"] == case["flight.pitch_m"]  # inherits lx200
     allowance = case["flight.thickness_m"] * (1 - case["failure.min_thickness_fraction"])
     h = hf["hardfacing.thickness_m"]
@@ -167,10 +172,10 @@ def test_hardfaced_variant_outlives_plain_by_the_hardness_ratio(default_run):
 def test_duty_schedule_life_is_the_time_share_mix(default_run):
     """Archard wear adds by sliding work: the edge's axial rate under the schedule is the
     share-weighted mean of the single-point rates, so 1/L = sum share_i / L_i."""
-    duty = load_case(CASES / "lx200_duty.toml")
+    duty = load_case(CASES / "lx200_duty.toml", NO_JAM)
     inv = 0.0
     for d in duty.duty:
-        single = load_case(LX200, [f"operation.speed_rpm={d.speed_rpm}", f"operation.fill={d.fill}"])
+        single = load_case(LX200, [*NO_JAM, f"operation.speed_rpm={d.speed_rpm}", f"operation.fill={d.fill}"])
         inv += d.share / predict_life(single, choice=_plate()).life_hours
     assert predict_life(duty, choice=_plate()).life_hours == pytest.approx(1.0 / inv, rel=1e-6)
 
@@ -189,7 +194,7 @@ def test_hardfaced_export_shows_the_overlay_wearing_off(tmp_path):
 
     from cases.report.life import write_pvd
 
-    hf = load_case(CASES / "lx200_hardfaced.toml", ["model.kinematics=paper"])  # a critical radius
+    hf = load_case(CASES / "lx200_hardfaced.toml", [*NO_JAM, "model.kinematics=paper"])  # a critical radius
     pred = predict_life(hf, keep_fields=True)
     paths = write_pvd(pred, tmp_path)
     first = meshio.read(paths[0])

@@ -33,10 +33,13 @@ BEFORE_LIFE = {"life_hours": 1528.9149868927261, "edge_recession": 3832.54429621
 BEFORE_STRESS = {"tip_deflection_m": 4.059043003554956e-06, "weld_stress_pa": 3930325.5236387528,
                  "weld_membrane_pa": 53263.78932032583, "weld_bending_pa": 3877061.734318427,
                  "peak_away_from_weld_pa": 823643.4291442586, "max_von_mises_pa": 2822997.3283020398}
+#: The thickness physics of the operating scene, every trip located (the jam scene, on by default since
+#: issue 24, governs the default case earlier; tests/test_golden_lives.py pins its lives)
+OPERATING = ["jam.enabled=false", "life.locate_all_trips=true"]
 
 
 def test_thickness_criterion_trips_at_half_the_sheet_over_the_largest_normal_depth_rate():
-    case = load_case(CASES / "lx200.toml")
+    case = load_case(CASES / "lx200.toml", OPERATING)
     assert case["flight.thickness_basis"] == "normal" and case["flight.form"] == "sectional"
     pred = predict_life(case)
     r = pred.radius_m
@@ -48,13 +51,13 @@ def test_thickness_criterion_trips_at_half_the_sheet_over_the_largest_normal_dep
     # the axial reading trips earlier by n_z at the fastest radius (the outer edge); the pinned
     # number is the paper's kinematics (the default before issue 14)
     assert int(np.argmax(hdot)) == r.size - 1
-    paper = predict_life(load_case(CASES / "lx200.toml", PAPER))
+    paper = predict_life(load_case(CASES / "lx200.toml", OPERATING + PAPER))
     axial_h = paper.criteria["thickness"].trip_hours * float(initial_state(wc, r).normal_z[-1])
     assert BEFORE_LIFE["life_hours"] == pytest.approx(axial_h, rel=1e-4)
 
 
 def test_axial_basis_reproduces_the_results_before_issue_10():
-    pred = predict_life(load_case(CASES / "lx200.toml", AXIAL))
+    pred = predict_life(load_case(CASES / "lx200.toml", OPERATING + AXIAL))
     assert pred.thickness_basis == "axial"
     assert pred.life_hours == pytest.approx(BEFORE_LIFE["life_hours"], rel=1e-9)
     # a geometric trip is located by bisection on the wear state since issue 13 (it was Brent's
@@ -79,7 +82,7 @@ def test_axial_basis_reproduces_the_stresses_before_issue_10(capsys):
 def test_helicoid_form_thickness_criterion_is_local():
     """Helicoid form 8 mm root, 4 mm edge: each radius may lose half of its own new thickness;
     the edge (thinnest and fastest) trips at 2 mm / hdot(r_a)."""
-    case = load_case(CASES / "lx200.toml", ["flight.form=helicoid", "flight.edge_thickness_m=0.004"])
+    case = load_case(CASES / "lx200.toml", OPERATING + ["flight.form=helicoid", "flight.edge_thickness_m=0.004"])
     pred = predict_life(case, choice=None)
     wc = adapters.wear_case(case)
     hdot = wear_model(wc, pred.radius_m).depth_rate(initial_state(wc, pred.radius_m))
@@ -96,7 +99,7 @@ def test_inspection_in_the_axial_basis_restarts_as_before():
     after 700 h, as then."""
     from test_inspection import read_inspection
 
-    case = load_case(CASES / "lx200.toml", AXIAL)
+    case = load_case(CASES / "lx200.toml", OPERATING + AXIAL)
     insp = read_inspection(Path(__file__).parent / "data" / "lx200_inspection_axial.csv", case)
     assert isinstance(insp, Inspection)
     pred = predict_life(case, inspection=insp)
@@ -111,7 +114,7 @@ def test_inspection_reads_the_gauge_normal_to_the_face(tmp_path):
     from cases.input.errors import CaseError
     from test_inspection import read_inspection
 
-    case = load_case(CASES / "lx200.toml")  # the example file is the default model's state (scripts/make_example_inspection.py)
+    case = load_case(CASES / "lx200.toml", OPERATING)  # the example file is the default model's state (scripts/make_example_inspection.py)
     header = (CASES / "lx200_inspection.csv").read_text().split("radius_m")[0]
     assert "normal to the carrying face" in header
     insp = read_inspection(CASES / "lx200_inspection.csv", case)
@@ -123,7 +126,7 @@ def test_inspection_reads_the_gauge_normal_to_the_face(tmp_path):
     with pytest.raises(CaseError, match=r"row 1: thickness_m = 0.0085: allowed \[0, 0.00836\] \(the gauge reading "
                                         r"normal to the carrying face, flight.thickness_basis = 'normal'"):
         read_inspection(bad, case)
-    form = load_case(CASES / "lx200.toml", ["flight.form=helicoid", "flight.edge_thickness_m=0.004"])
+    form = load_case(CASES / "lx200.toml", OPERATING + ["flight.form=helicoid", "flight.edge_thickness_m=0.004"])
     edge = tmp_path / "edge.csv"
     edge.write_text("radius_m,thickness_m,operating_hours\n0.02,0.008,10\n0.1,0.0045,10\n")
     with pytest.raises(CaseError, match=r"row 2: thickness_m = 0.0045: allowed \[0, 0.00428\]"):
@@ -139,7 +142,7 @@ def test_axial_outputs_say_axial(tmp_path):
 
     from cases.report.life import write_history, write_pvd, write_summary
 
-    pred = predict_life(load_case(CASES / "lx200.toml", AXIAL), keep_fields=True)
+    pred = predict_life(load_case(CASES / "lx200.toml", OPERATING + AXIAL), keep_fields=True)
     write_history(pred, tmp_path / "history.csv")
     write_summary(pred, tmp_path / "summary.json")
     paths = write_pvd(pred, tmp_path)

@@ -37,7 +37,8 @@ def make_case(tmp_path, extra: str = "", prior: bool = True):
     # K pinned here (the shipped case's K may move with its kinematics); the prior centred on it
     unc = ('[uncertainty]\n"wear.coefficient" = { dist = "lognormal", median = 3.685e-4, factor_95 = 3.0 }\n'
            if prior else "[uncertainty]\n")
-    p.write_text(f'base = "{LX200.as_posix()}"\n[wear]\ncoefficient = 3.685e-4\n{extra}\n{unc}')
+    # the jam scene off (on by default since issue 24): the plan's reference below is the thickness life
+    p.write_text(f'base = "{LX200.as_posix()}"\n[jam]\nenabled = false\n[wear]\ncoefficient = 3.685e-4\n{extra}\n{unc}')
     return load_case(p)
 
 

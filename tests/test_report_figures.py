@@ -16,7 +16,8 @@ LX200 = Path(__file__).resolve().parents[1] / "cases" / "lx200.toml"
 
 @pytest.fixture(scope="module")
 def pred():
-    return predict_life(load_case(LX200).deterministic())
+    # the operating scene's margins run on past the life (every trip located): the labels of every trip
+    return predict_life(load_case(LX200, ["jam.enabled=false", "life.locate_all_trips=true"]).deterministic())
 
 
 @pytest.fixture

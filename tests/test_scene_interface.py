@@ -79,7 +79,8 @@ def gauge():
 
 
 def test_a_registered_scene_trips_in_a_life_at_the_closed_form_hour(gauge):
-    case = load_case(ROOT / "cases" / "lx200.toml", ["jam.enabled=false"])
+    # every trip located: the thickness criterion's trip after the gauge's is checked too
+    case = load_case(ROOT / "cases" / "lx200.toml", ["jam.enabled=false", "life.locate_all_trips=true"])
     r = adapters.radial_grid(case)
     wm, state = adapters.wear_setup(case, r)
     fastest = float(wm.thinning_rate(state).max())

@@ -20,10 +20,13 @@ from cases.life import SCENE, predict_life
 from fem import annular_plate, Material
 
 ROOT = Path(__file__).resolve().parents[1]
+#: The operating scene's screening, every trip located (as these runs were before issue 24 turned the jam
+#: scene on and ended a run at its life): the jam scene's is tests/test_screening_jam.py.
+OPERATING = ["jam.enabled=false", "life.locate_all_trips=true"]
 
 
 def _both(name: str, **overrides):
-    case = load_case(ROOT / "cases" / name).with_overrides(overrides)
+    case = load_case(ROOT / "cases" / name, OPERATING).with_overrides(overrides)
     full = predict_life(case.with_overrides({"life.screening": False}))
     screened = predict_life(case)
     return case, full, screened
@@ -84,7 +87,7 @@ def _stress_governed(kinematics: str) -> dict:
     # stress rises with wear; the allowable halfway between its start and its peak before the
     # thickness trip (from the full loop) makes the weld stress govern
     loads = {"loads.centrifugal": False, "loads.gravity": False, "model.kinematics": kinematics}
-    case = load_case(ROOT / "cases" / "lx200.toml").with_overrides({"life.screening": False, **loads})
+    case = load_case(ROOT / "cases" / "lx200.toml", OPERATING).with_overrides({"life.screening": False, **loads})
     full = predict_life(case)
     upto = [s for s in full.history if s.hours <= full.life_hours]
     w0, peak = upto[0].weld_stress_pa, max(s.weld_stress_pa for s in upto)
@@ -107,7 +110,7 @@ def test_the_bound_holds_on_every_solved_step_of_the_full_loop(kinematics, name)
     """Each solved state's demands are within rho^-2 (stress) and rho^-3 (deflection) of the
     previous solved state's, rho the smallest thinning ratio the mesh sees (the peak away from
     the weld: of the previous state's largest stress over the region of the thinner root)."""
-    case = load_case(ROOT / "cases" / name).with_overrides({"life.screening": False,
+    case = load_case(ROOT / "cases" / name, OPERATING).with_overrides({"life.screening": False,
                                                            "model.kinematics": kinematics})
     pred = predict_life(case)
     floor = 0.05 * case["flight.thickness_m"]
@@ -126,7 +129,7 @@ def test_a_broken_bound_rewinds_and_still_finds_the_trip(monkeypatch, kinematics
     solve after the start, which comes only at the thickness trip, after the weld stress tripped:
     the loop must go back to its last solved step, solve every step from there and find the weld
     trip of the full loop; that solve counts once, as "bound violated"."""
-    case = load_case(ROOT / "cases" / "lx200.toml").with_overrides(_stress_governed(kinematics))
+    case = load_case(ROOT / "cases" / "lx200.toml", OPERATING).with_overrides(_stress_governed(kinematics))
     full = predict_life(case.with_overrides({"life.screening": False}))
     for f in screening.EXPONENTS:
         monkeypatch.setitem(screening.EXPONENTS, f, 0.0)
@@ -141,7 +144,7 @@ def test_every_evaluation_is_counted_once_when_the_bound_breaks(monkeypatch):
     under its own reason as well: one more solve than evaluations)."""
     for f in screening.EXPONENTS:
         monkeypatch.setitem(screening.EXPONENTS, f, 0.0)
-    pred = predict_life(load_case(ROOT / "cases" / "lx200.toml"))
+    pred = predict_life(load_case(ROOT / "cases" / "lx200.toml", OPERATING))
     assert pred.evaluations == sum(pred.solves.values())
     assert pred.solves["bound violated"] == 1
 

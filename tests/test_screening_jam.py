@@ -32,7 +32,9 @@ SCENARIO = {"granular": {"model.pressure": "eq9", "wear.coefficient": 3.685e-4},
 
 
 def _case(kinematics: str):
+    # every trip located (life.locate_all_trips): these runs check the trips after the life too
     return load_case(ROOT / "cases" / "lx200.toml").with_overrides({"jam.enabled": True,
+                                                                    "life.locate_all_trips": True,
                                                                     "model.kinematics": kinematics,
                                                                     **SCENARIO[kinematics]})
 

@@ -113,7 +113,7 @@ def test_life_error_estimate_of_a_structurally_governed_life():
     # the tip limit was tuned on the flight read axially (issue 10 made the sheet normal) and on the
     # paper's kinematics (issue 14 changed the default)
     case = load_case(CASES / "lx200.toml", ["failure.max_tip_deflection_m=4.4e-6", "flight.thickness_basis=axial",
-                                            "model.kinematics=paper"])
+                                            "model.kinematics=paper", "jam.enabled=false"])
     est = select(case, TARGET)
     coarse = predict_life(case, choice=est.choice)
     fine = predict_life(case, choice=Rung("sector", "TetP2", 40, 8).choice(case))
@@ -123,7 +123,7 @@ def test_life_error_estimate_of_a_structurally_governed_life():
     print(f"\nlife {coarse.life_hours:.1f} h vs {fine.life_hours:.1f} h: actual {actual:.3%}, estimated {predicted:.3%}")
     assert 0.05 < actual < predicted < 2.0 * actual  # amplified ~18x over the 1 % model error, and caught
     # a geometric criterion: the life does not depend on the structural model
-    plain = load_case(CASES / "lx200.toml")
+    plain = load_case(CASES / "lx200.toml", ["jam.enabled=false"])
     assert life_error(predict_life(plain, choice=est.choice), est) == 0.0
 
 

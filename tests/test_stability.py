@@ -125,7 +125,8 @@ def test_thickness_to_zero_degenerates_elements_and_the_floor_cuts_the_edge():
 
 
 def test_life_runs_on_past_wear_through_with_finite_stresses():
-    pred = predict_life(load_case(LX200))
+    # the operating scene run on past its life (every trip located) to where the edge wears through
+    pred = predict_life(load_case(LX200, ["jam.enabled=false", "life.locate_all_trips=true"]))
     gone = [s for s in pred.history if s.min_thickness_m == 0.0]
     assert gone, "the default case wears through at the edge before the run ends"
     assert min(s.effective_outer_radius_m for s in gone) < 0.09  # the edge has receded

@@ -30,17 +30,20 @@ from cases.uncertainty.statistics import sobol
 ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"
 K_ONLY = '[uncertainty]\n"wear.coefficient" = { dist = "lognormal", median = 3.685e-4, factor_95 = 3.0 }\n'
+#: The thickness-governed default of these tests: the operating scene alone (the jam scene, on by default
+#: since issue 24, governs lx200 earlier; its time scaling: test_time_scaling_error_stays_below_the_life_tolerance)
+NO_JAM = "[jam]\nenabled = false\n"
 
 
 def variant(tmp_path: Path, body: str, name: str = "v.toml") -> Path:
     p = tmp_path / name
-    p.write_text(f'base = "{LX200.as_posix()}"\n{body}', encoding="utf-8")
+    p.write_text(f'base = "{LX200.as_posix()}"\n{NO_JAM}{body}', encoding="utf-8")
     return p
 
 
 @pytest.fixture(scope="module")
 def nominal():
-    return predict_life(load_case(LX200))
+    return predict_life(load_case(LX200, ["jam.enabled=false"]))
 
 
 def test_k_only_quantiles_are_the_analytic_transform(tmp_path, nominal):
@@ -65,10 +68,13 @@ def test_k_only_quantiles_are_the_analytic_transform(tmp_path, nominal):
     assert abs(dist.nominal["life_hours"] - life0) <= tol
 
 
-def test_time_scaling_error_stays_below_the_life_tolerance(tmp_path):
+@pytest.mark.parametrize("sets", [["jam.enabled=false", "life.locate_all_trips=true"], []],
+                         ids=["operating, every trip", "default, jam governs"])
+def test_time_scaling_error_stays_below_the_life_tolerance(tmp_path, sets):
     """Two samples of one geometry (K and H_v differ): one life runs; each sample's trip times
-    equal a direct run at a 500x tighter tolerance within life.tolerance_hours."""
-    case = load_case(LX200).deterministic()
+    equal a direct run at a 500x tighter tolerance within life.tolerance_hours: the operating
+    scene's every trip, and the default's jam trip (its demands follow the worn state too)."""
+    case = load_case(LX200, sets).deterministic()
     keys = ("wear.coefficient", "wear.hardness_pa")
     values = np.array([[2.0e-4, 2.6e9], [6.0e-4, 2.1e9]])
     out = run_samples(case, keys, values, tmp_path / "run")
@@ -79,7 +85,9 @@ def test_time_scaling_error_stays_below_the_life_tolerance(tmp_path):
                                                    "life.tolerance_hours": tol / 500}))
         assert row["governing_criterion"] == direct.governing_criterion
         assert abs(row["life_hours"] - direct.life_hours) <= tol
-        for c in ("thickness", "edge_recession"):
+        located = [c for c, r in direct.criteria.items() if r.trip_hours is not None]
+        assert located == (["thickness", "edge_recession"] if sets else ["jam_patch_stress"])
+        for c in located:
             assert abs(row[f"trip_hours.{c}"] - direct.criteria[c].trip_hours) <= tol
 
 
@@ -138,7 +146,7 @@ def test_sobol_indices_of_a_linear_model():
         assert abs(got["first"] - want) < 0.05
 
 
-def test_thickness_runner_is_the_default_life(nominal):
+def test_thickness_runner_is_the_operating_scenes_life(nominal):
     assert thickness_life(load_case(LX200))["life_hours"] == pytest.approx(nominal.life_hours, abs=0.05)
 
 
@@ -230,7 +238,7 @@ def test_cli_samples_writes_outputs_and_resumes(tmp_path, capsys, nominal):
 def test_process_pool_runs_and_resumes_the_groups(tmp_path):
     """Three geometries (fill is a geometry key) x two K each: three lives on two worker
     processes; the second call resumes and runs nothing, with the same rows."""
-    case = load_case(LX200).deterministic()
+    case = load_case(LX200, ["jam.enabled=false"]).deterministic()
     keys = ("operation.speed_rpm", "wear.coefficient")
     values = np.array([[s, k] for s in (260.0, 280.0, 300.0) for k in (2e-4, 5e-4)])
     from cases.sweep import Backend

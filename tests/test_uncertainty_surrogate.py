@@ -29,6 +29,9 @@ ROOT = Path(__file__).resolve().parents[1]
 LX200 = ROOT / "cases" / "lx200.toml"
 QUANTILES = (0.05, 0.5, 0.95)
 THICKNESS = "uncertainty_runners:thickness_life"
+#: The operating scene alone, as these measurements were made: the jam scene (on by default since issue 24)
+#: governs the default case, and its lives end at the life (every trip located only with this override)
+OPERATING = ["jam.enabled=false"]
 
 
 def _quantile_errors(got: np.ndarray, full: np.ndarray) -> list[float]:
@@ -37,7 +40,7 @@ def _quantile_errors(got: np.ndarray, full: np.ndarray) -> list[float]:
 
 
 def test_geometric_trips_from_the_wear_alone_are_the_life_loops():
-    case = load_case(LX200).deterministic()
+    case = load_case(LX200, [*OPERATING, "life.locate_all_trips=true"]).deterministic()  # every geometric trip
     keys = ("operation.fill", "operation.speed_rpm", "flight.thickness_m", "bulk.density_kg_per_m3",
             "wear.coefficient")
     values = np.array([[0.72, 271.0, 0.0078, 1420.0, 4.0e-4], [0.88, 289.0, 0.0083, 1610.0, 5.5e-4],
@@ -68,7 +71,7 @@ def _full_lives(case, dist, tmp_path) -> np.ndarray:
 
 @pytest.mark.slow
 def test_default_case_quantiles_agree_with_full_lives(tmp_path):
-    case = load_case(LX200)
+    case = load_case(LX200, OPERATING)
     dist = life_distribution(case, 48, seed=2, out_dir=tmp_path / "fit", lives="fitted")
     sur = dist.summary()["surrogate"]
     assert dist.cost["lives_run"] == sur["anchors"] + 1 < dist.design.n
@@ -85,7 +88,7 @@ def test_structural_criterion_governing_error_is_measured_and_reported(tmp_path)
     the fit's quantile error here is several per cent, and the output's measured estimate says so (within a
     factor 3 of the error against full lives). The fit alone (lives='fit-only'; with the band's full lives the
     quantiles are exact: tests/test_uncertainty_bands.py)."""
-    case = load_case(LX200, ["failure.max_tip_deflection_m=3e-6"])
+    case = load_case(LX200, [*OPERATING, "failure.max_tip_deflection_m=3e-6"])
     dist = life_distribution(case, 48, seed=1, out_dir=tmp_path / "fit", lives="fit-only")
     assert dist.statistics["governing_share"].get("tip_deflection", 0.0) >= 0.5
     full = _full_lives(case, dist, tmp_path)
@@ -127,7 +130,8 @@ def test_cli_lives_option_chooses_the_fit_or_every_life(capsys):
 
     bodies = {}
     for lives in ("fitted", "every"):
-        argv = ["life", str(LX200), "--samples", "8", "--lives", lives, "--no-output", "--executor", "serial", "--json"]
+        argv = ["life", str(LX200), "--samples", "8", "--lives", lives, "--no-output", "--executor", "serial", "--json",
+                "--set", *OPERATING]
         assert main(argv) == 0
         bodies[lives] = json.loads(capsys.readouterr().out)
     fit, every = bodies["fitted"], bodies["every"]

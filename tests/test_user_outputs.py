@@ -71,7 +71,10 @@ def test_summary_history_vtu_and_pvd_agree(life_run):
     assert summary["solver"] in ("pardiso", "cholmod", "scipy")
     assert summary["version"] == version("flightlife") == summary["versions"]["flightlife"]
     # the governing trip is a solved row of the history (flight_3d.png shows that state)
-    assert any(abs(float(rows[i]["hours"]) - summary["life_hours"]) < 1e-9 for i in solved)
+    # (solved in the governing criterion's scene: the jam's by default since issue 24)
+    gov_scene = summary["criteria"][summary["governing_criterion"]]["scene"]
+    at_life = [r for r in rows if abs(float(r["hours"]) - summary["life_hours"]) < 1e-9]
+    assert at_life and at_life[0][f"solved_{gov_scene}"] == "1"
 
 
 @pytest.mark.slow
@@ -119,7 +122,7 @@ def _prediction(overrides=()):
 def test_margins_plot_shows_every_margin_um_labelled_trips_and_a_title(monkeypatch, tmp_path):
     from cases.report.life import plot_margins
 
-    pred = _prediction()
+    pred = _prediction(["jam.enabled=false", "life.locate_all_trips=true"])  # run on past the life, to -1
     figs = _capture_figures(monkeypatch)
     plot_margins(pred, tmp_path / "m.png")
     ax1, ax2, ax1b = figs[0].axes

@@ -142,6 +142,11 @@ def _fails_at_start(pred) -> bool:
     return pred.life_hours is not None and pred.life_hours <= pred.start_hours
 
 
+def _not_before(c) -> str:
+    """A criterion the run did not see trip: the hour it had not tripped by (the run ends at the life)."""
+    return "not reached" if c.not_before_hours is None else f"> {c.not_before_hours:,.1f}"
+
+
 def _print(pred, out_dir) -> None:
     if pred.life_hours is None:
         print(f"no criterion trips within the run ({pred.stop_reason})")
@@ -162,10 +167,12 @@ def _print(pred, out_dir) -> None:
         )
     print(f"{'criterion':16s} {'trips at (h)':>14s} {'final margin':>13s}  limit")
     for c in pred.criteria.values():
-        trip = f"{c.trip_hours:14,.1f}" if c.trip_hours is not None else f"{'not reached':>14s}"
+        trip = f"{c.trip_hours:14,.1f}" if c.trip_hours is not None else f"{_not_before(c):>14s}"
         if c.trip_hours is not None and c.trip_hours <= pred.start_hours:
             trip = f"{'at start':>14s}"
         print(f"{c.name:16s} {trip} {c.final_margin:13.3f}  {c.limit}")
+    if any(c.trip_hours is None for c in pred.criteria.values()) and pred.life_hours is not None:
+        print("> H: not tripped by H h, where the run ended (not located; life.locate_all_trips = true locates it)")
     sec = pred.seconds
     print(
         "seconds: "

@@ -46,7 +46,9 @@ def run(args: argparse.Namespace) -> int:
     from ..report.study import run_study
     from ..report.study_outputs import plot, summary, write_csv
 
-    case = case_from_args(args)
+    # the operating scene's model ladder, every trip located (its lives read the thickness and tip trips); the
+    # jam scene, on by default since issue 24, has its own model and choice (cases.scenes.jam)
+    case = case_from_args(args).with_overrides({"jam.enabled": False, "life.locate_all_trips": True})
     if args.target is not None and not 0.0 < args.target <= 0.5:
         raise CaseError(f"--target = {args.target!r}: allowed (0, 0.5]")
     out_dir = check_output_dir(Path("out") / f"study-{Path(args.case).stem}" if args.out is None else args.out, "--out")

@@ -168,7 +168,12 @@ KEYS: dict[str, Key] = {
         _k("life.max_hours", float, 2e5, lo=1.0, hi=1e8,
            doc="horizon: criteria not tripped by then are reported as not reached"),
         _k("life.horizon_factor", float, 3.0, lo=1.0, hi=1000.0,
-           doc="after the governing trip, run on to this multiple of its time for the other criteria"),
+           doc="with life.locate_all_trips: after the governing trip, run on to this multiple of its time "
+               "for the other criteria"),
+        _k("life.locate_all_trips", bool, False,
+           doc="locate every criterion's trip (run on after the governing one, life.horizon_factor); false: "
+               "the run ends at the governing trip (the life, a first event) and every other criterion is "
+               "reported as not tripped before the hour reached (cases.life.loop)"),
         _k("life.radial_points", int, 41, lo=5, hi=2001,
            doc="radial stations of the wear state (the thickness profile handed to the mesh)"),
         _k("life.uniform_wear_rate_m_per_s", float, optional=True, lo=0.0, hi=1e-3, lo_open=True,
@@ -249,9 +254,10 @@ KEYS: dict[str, Key] = {
            doc="size of the lump wedged between the outer edge and the casing. NOT in the paper: the paper's "
                "coal particle D_p = 16 mm (Table 4) taken as the lump; must exceed casing.clearance_m (to "
                "wedge) and not exceed flight.pitch_m (to fit between the flights)"),
-        _k("jam.enabled", bool, False,
+        _k("jam.enabled", bool, True,
            doc="run the jam scene in the life loop and in stress --scene jam (a lump at the torque limit "
-               "on the worn edge); off by default: one open-turn solve per step, about 25x the sector's cost"),
+               "on the worn edge; a helicoid only: a flat flight, pitch 0, has none); its open turn costs "
+               "about 25x the sector per solve, solved only where one of its margins could trip"),
         _k("jam.radial_elements", int, 8, lo=2, hi=200, doc="jam model (one open turn): radial elements"),
         _k("jam.thickness_layers", int, 2, lo=1, hi=32, doc="jam model: element layers through the plate"),
         _k("jam.patch_steps", int, 3, lo=1, hi=64,

@@ -38,11 +38,15 @@ and the end solve both (the jam scene's zeros are exact where the lump passes th
 that breaks its scene's bound sends the loop back to the latest step that began with that scene
 solved (its checkpoint, a ``cases.life.step.RunState``), solving every scene at every step from there (``on_step`` then sees those steps again);
 ``LifePrediction.solves`` says how many evaluations ran and why, ``scene_solves`` how many
-solves of each scene. The governing criterion is
-the first to trip. The loop goes on, for the other criteria, until every criterion has
-tripped, the edge has receded past its limit (the flight no longer carries the bulk, so
-the model's premise ends), the wear has stopped everywhere, the flight can no longer be
-meshed, ``life.horizon_factor`` times the governing life, or ``life.max_hours``.
+solves of each scene. The governing criterion is the first to trip, and its trip is the life (a
+first event, as ProgPy's predictors end a prediction): the run ends after the step that holds it
+(issue 24), and every other criterion is reported as not tripped before the hour the run reached
+(``CriterionResult.not_before_hours``: every state up to it was screened or solved), not located.
+With ``life.locate_all_trips = true`` the loop goes on, for the other criteria, until every
+criterion has tripped, the edge has receded past its limit (the flight no longer carries the bulk,
+so the model's premise ends), ``life.horizon_factor`` times the governing life, or as below. Either
+way it ends where the wear has stopped everywhere, the flight can no longer be meshed, or at
+``life.max_hours``.
 """
 
 from __future__ import annotations
@@ -234,7 +238,11 @@ class LifeRun:
         setup, tally, st = self.setup, self.tally, self.state
         trips, history, limits, case = st.trips, st.history, setup.limits, setup.case
         desc = limits.describe()
-        criteria = {n: CriterionResult(n, desc[n], trips.get(n), float(history[-1].margins[n])) for n in setup.active}
+        reached = history[-1].hours  # every criterion not tripped: not before this hour
+        criteria = {
+            n: CriterionResult(n, desc[n], trips.get(n), float(history[-1].margins[n]), None if n in trips else reached)
+            for n in setup.active
+        }
         gov = min(trips, key=lambda n: trips[n]) if trips else None
         tally.seconds["total"] = time.perf_counter() - t_start
         setups = {sc: m.summary(history[0].result(sc)) for sc, m in setup.models.items()}

@@ -115,6 +115,16 @@ class CriterionResult:
     limit: str
     trip_hours: float | None  # None: not reached (see LifePrediction.stop_reason)
     final_margin: float
+    #: Not located: the hour the run reached, before which it did not trip (every state up to it screened or
+    #: solved, ``cases.scenes.screening``); None where it tripped. The run ends at the governing trip unless
+    #: ``life.locate_all_trips``: then this is a bound, not the criterion's trip.
+    not_before_hours: float | None = None
+
+    def row(self, scene: str | None = None) -> dict:
+        """Its entry of the summary's criteria (``scene``: with its scene's name)."""
+        out: dict = {"trip_hours": self.trip_hours, "not_before_hours": self.not_before_hours}
+        out.update(final_margin=self.final_margin, limit=self.limit)
+        return out if scene is None else {**out, "scene": scene}
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,10 +179,7 @@ class LifePrediction:
             "remaining_hours": self.remaining_hours,
             "start_hours": self.start_hours,
             "governing_criterion": self.governing_criterion,
-            "criteria": {
-                n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit, "scene": SCENE[n]}
-                for n, c in self.criteria.items()
-            },
+            "criteria": {n: c.row(SCENE[n]) for n, c in self.criteria.items()},
             "scenes": self.scenes(),
             "stop_reason": self.stop_reason,
             "model": self.model,
@@ -189,11 +196,7 @@ class LifePrediction:
         """Per scene: its criteria (trip, final margin, limit), the first to trip, and its set-up."""
         out = {}
         for scene in dict.fromkeys(SCENE[n] for n in self.criteria):
-            crit = {
-                n: {"trip_hours": c.trip_hours, "final_margin": c.final_margin, "limit": c.limit}
-                for n, c in self.criteria.items()
-                if SCENE[n] == scene
-            }
+            crit = {n: c.row() for n, c in self.criteria.items() if SCENE[n] == scene}
             trips = {n: c["trip_hours"] for n, c in crit.items() if c["trip_hours"] is not None}
             out[scene] = {
                 "criteria": crit,

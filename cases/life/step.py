@@ -5,7 +5,8 @@
 :class:`Tally` the ledger that only grows (evaluations, why each ran, solves per scene, seconds).
 :class:`Step` does one step from a state: the step size (:func:`step_bound`), the snapshot at its end
 (each scene solved only where one of its margins could trip, ``cases.scenes.screening``), every trip inside it
-(:class:`Trials`: regula falsi on a structural margin, bisection on a geometric one). A solve that breaks
+(``cases.life.trips``: regula falsi on a structural margin, bisection on a geometric one); :func:`stop_reason`
+why a run ends before a step (the life, a first event, unless ``life.locate_all_trips``). A solve that breaks
 its scene's screening bound is not an exception: the step records the broken scenes (``broken``), stops
 its work, and the loop goes back to a checkpoint.
 """
@@ -15,22 +16,26 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 import mesh
 from wear.evolution import ThicknessState, WearModel
-from wear.roots import bracketed_root
 
 from ..input.loader import Case
 from ..scenes import SceneModel, WearView, criterion, scene_of, screening
 from .results import SECONDS_PER_HOUR, Limits, Snapshot, checked
+from .trips import locate_trips
 
 #: Largest change of any margin that has not tripped yet, per step.
 MARGIN_STEP = 0.1
 #: A step is at most this many times the previous one.
 STEP_GROWTH = 4.0
+#: Why a run ends at its governing trip (``life.locate_all_trips = false``, the default).
+FIRST_EVENT = (
+    "the governing criterion tripped (the life, a first event; life.locate_all_trips = true locates the others)"
+)
 
 
 @dataclass(frozen=True)
@@ -270,23 +275,11 @@ class Step:
             dt = min(dt, te)
         return min(dt, st.horizon_s - st.wear.time_s)
 
-    def stop_reason(self) -> str | None:
-        """Why the run stops before this step, if it does."""
-        st = self.start
-        ended = next(
-            (criterion(n).ends_run for n in self.setup.active if n in self.trips and criterion(n).ends_run), None
-        )
-        if ended:
-            return ended
-        if st.wear.time_s >= st.horizon_s * (1 - 1e-12):
-            return "reached life.max_hours" if not self.trips else "reached life.horizon_factor x the governing life"
-        return None
-
     def run(self) -> RunState | str:
         """One wear step and the trips inside it: the state after it, or the reason to stop instead (the
         caller reads ``broken`` first)."""
         run, tally = self.setup, self.tally
-        reason = self.stop_reason()
+        reason = stop_reason(run, self.start, self.trips)
         if reason is not None:
             return reason
         tw = time.perf_counter()
@@ -321,58 +314,6 @@ class Step:
         return RunState(new_state, new, tuple(self.history), dict(self.trips), dict(self.refs), dt, horizon)
 
 
-# ---------------------------------------------------------------- trip finding
-def locate_trips(step: Step, new: Snapshot) -> list[Snapshot]:
-    """Every criterion whose margin crosses zero between the step's start and ``new``: its trip time
-    (recorded in ``trips``) and the snapshot there (:func:`locate`)."""
-    found: list[Snapshot] = []
-    for name in step.setup.active:
-        if name in step.trips or not (step.snap.margins[name] > 0.0 >= new.margins[name]):
-            continue
-        t_trip, s_trip = locate(step, name, new)
-        if step.broken:
-            return found
-        step.trips[name] = t_trip / SECONDS_PER_HOUR
-        found.append(s_trip)
-    return found
-
-
-def locate(step: Step, name: str, b: Snapshot) -> tuple[float, Snapshot]:
-    """The trip time (s) of one margin between the step's start and its end ``b``, and the snapshot there.
-
-    A structural margin: regula falsi with inverse quadratic steps (``wear.roots.bracketed_root``),
-    solving the structure at every trial time. A geometric one (thickness, edge recession) depends on
-    the wear state alone: bisection on it to a small fraction of the tolerance, then one solve at the
-    trip to confirm.
-    """
-    t_a, t_b = step.start.wear.time_s, b.hours * SECONDS_PER_HOUR
-    trials = Trials(step, name, b)
-    if not criterion(name).structural:
-        root = (
-            t_b
-            if b.margins[name] == 0.0
-            else screening.bisect(trials.geometric_margin, t_a, t_b, step.setup.tol_s * screening.GEOMETRIC_XTOL)
-        )
-        # a solve of every scene confirms it (and checks each scene's bound); at the step's end, of
-        # those not solved there already
-        at_end = root == t_b
-        missing = tuple(sc for sc in step.setup.scenes if not (at_end and b.solved_in(sc)))
-        if not missing:
-            return root, replace(b, kind=trials.kind)
-        return root, step.evaluate(
-            trials.state(root), kind=trials.kind, why="trip confirmation", scenes=missing, base=b if at_end else None
-        )
-    # a bracketed root finder needs f(a) > 0 >= f(b): the two step snapshots give both ends
-    # for free (wear.roots.bracketed_root: no scipy.optimize import, ~0.2 s of a cold start)
-    root = (
-        t_b
-        if b.margins[name] == 0.0
-        else bracketed_root(trials.linearised, t_a, t_b, step.setup.tol_s, 4 * np.finfo(float).eps)
-    )
-    snap = trials.snapshot(root)
-    return root, snap if snap.kind == trials.kind else replace(snap, kind=trials.kind)
-
-
 def step_bound(case, limits: Limits, fastest_rate: float, history: list, trips: dict, dt_prev: float) -> float:
     """The largest step (s) the accuracy controls allow.
 
@@ -400,33 +341,14 @@ def step_bound(case, limits: Limits, fastest_rate: float, history: list, trips: 
     return min(bounds)
 
 
-class Trials:
-    """The trial times (s) of one trip's root finding, from the step's start to its end ``b``: each trial
-    state solved at most once, the two step snapshots its ends. Once a solve breaks a bound the margin
-    reads 0 (the root finder stops there; the step then stops)."""
-
-    def __init__(self, step: Step, name: str, b: Snapshot):
-        self.step, self.name, self.kind = step, name, f"trip:{name}"
-        self.solved = {step.start.wear.time_s: step.snap, b.hours * SECONDS_PER_HOUR: b}
-
-    def state(self, t_s: float) -> ThicknessState:
-        start = self.step.start.wear
-        return self.step.setup.wm.advance(start, t_s - start.time_s)
-
-    def geometric_margin(self, t_s: float) -> float:
-        """The margin on the wear state alone (no solve: the latest solve's structure)."""
-        return self.step.carried(self.state(t_s)).margins[self.name]
-
-    def snapshot(self, t_s: float) -> Snapshot:
-        if t_s not in self.solved:  # the trip's scene solved, the other's values the step start's
-            self.solved[t_s] = self.step.evaluate(
-                self.state(t_s), kind=self.kind, scenes=(str(scene_of(self.name)),), base=self.step.snap
-            )
-        return self.solved[t_s]
-
-    def linearised(self, t_s: float) -> float:
-        """The margin as (capacity / demand)^(1/n) - 1 (n the demand's thickness exponent,
-        ``cases.scenes.screening.ROOT_EXPONENTS``): the same sign and root, and nearly linear in the
-        thickness, which wear makes linear in time, so the first secant lands close."""
-        margin = self.snapshot(t_s).margins[self.name]
-        return 0.0 if self.step.broken else screening.linear_margin(self.name, margin)
+def stop_reason(setup: RunSetup, start: RunState, trips: Mapping[str, float]) -> str | None:
+    """Why the run stops before a step from ``start`` (its ``trips`` so far), if it does: a trip that ends
+    the model's premise, the life (the first trip, unless ``life.locate_all_trips``), the horizon."""
+    ended = next((criterion(n).ends_run for n in setup.active if n in trips and criterion(n).ends_run), None)
+    if ended:
+        return ended
+    if trips and not setup.case["life.locate_all_trips"]:
+        return FIRST_EVENT
+    if start.wear.time_s >= start.horizon_s * (1 - 1e-12):
+        return "reached life.max_hours" if not trips else "reached life.horizon_factor x the governing life"
+    return None

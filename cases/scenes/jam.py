@@ -5,7 +5,7 @@ The physics and the model are ``cases.scenes.jam_model`` (one open turn refined 
 the lump and at the weld, against the allowable), its model choice (the case's ``jam.*`` mesh, or with
 ``accuracy.target`` the cheapest rung of :func:`jam_ladder` meeting it, :func:`select_jam`), its
 screening bound (``cases.scenes.screening.jam_bounds``; where the lump passes the gap the scene's demands
-are exactly 0, no solve) and its set-up in the summary. On with ``jam.enabled``.
+are exactly 0, no solve) and its set-up in the summary. On with ``jam.enabled`` (the default) on a helicoid.
 """
 
 from __future__ import annotations
@@ -150,7 +150,9 @@ class JamScene(Scene):
     blas_one_thread = True
 
     def enabled(self, case) -> bool:
-        return bool(case["jam.enabled"])
+        """With ``jam.enabled`` (the default) on a helicoid: a flat flight (pitch 0) has no inclined face for
+        the lump to wedge against, so no jam scene (``cases.scenes.jam_model.JamModel`` refuses one)."""
+        return bool(case["jam.enabled"]) and case["flight.pitch_m"] > 0.0
 
     def choose(self, case, pinned=None):
         """A ``cases.scenes.jam_model.JamChoice``, never a sector (:data:`JAM_REASON`): the case's ``jam.*`` mesh, or
