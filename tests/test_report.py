@@ -45,3 +45,16 @@ def test_trend_curves_stop_at_the_limit():
     assert hh[-1] == pytest.approx(500.0) and tt[-1] == 4.0 and np.all(hh <= 500.0 + 1e-12)
     h0, t0 = _until_limit(h, np.full(7, 6.0), 4.0)  # never reaches it: the whole curve
     assert h0.size == 7 and t0[-1] == 6.0
+
+
+def test_a_criterion_not_located_reads_not_before_the_hour_the_run_reached():
+    """Issue 24: a run ends at its life; a criterion it did not see trip is a bound, not 'not reached'."""
+    from cases.report.html import criteria_table
+
+    crit = {"jam_patch_stress": {"trip_hours": 634.89, "not_before_hours": None, "final_margin": -0.034,
+                                 "limit": "a", "scene": "jam"},
+            "thickness": {"trip_hours": None, "not_before_hours": 663.098, "final_margin": 0.2, "limit": "b",
+                          "scene": "operating"},
+            "old_row": {"trip_hours": None, "final_margin": 0.5, "limit": "c"}}  # a summary from before issue 24
+    rows = {r[0]: r[2] for r in criteria_table({"criteria": crit}).rows}
+    assert rows == {"jam_patch_stress": "634.9 h", "thickness": "not before 663.1 h", "old_row": "not reached"}

@@ -82,12 +82,15 @@ def inputs_table(case_dict: dict, overrides: Sequence[str]) -> Table:
 def criteria_table(summary: dict) -> Table:
     rows = []
     for name, c in summary["criteria"].items():
-        rows.append((name, c.get("scene", ""), _h(c["trip_hours"]), f"{c['final_margin']:.3f}", c["limit"]))
+        bound = c.get("not_before_hours")  # not located: the run ended at the life with it not tripped
+        trip = _h(c["trip_hours"]) if bound is None else f"not before {_h(bound)}"
+        rows.append((name, c.get("scene", ""), trip, f"{c['final_margin']:.3f}", c["limit"]))
     return Table(
         ("criterion", "scene", "trips at", "final margin", "limit"),
         tuple(rows),
         "Margin = 1 - demand / limit: 1 new, 0 fails. A margin below 0 at the start is a demand already "
-        "beyond its limit on the new flight.",
+        "beyond its limit on the new flight. 'not before H': the run ended at the life (its first trip) with "
+        "the criterion not tripped by H; life.locate_all_trips = true locates it.",
     )
 
 
