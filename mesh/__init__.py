@@ -1,5 +1,13 @@
 """Helicoid flight geometry and meshes (Gmsh, morphing, export). Knows nothing of wear or stress.
 
+``geometry`` (:class:`FlightGeometry`, :class:`ThicknessProfile`, the analytic measures of a helicoid and
+the normal-to-axial conversion), ``grid`` (the structured parameterisation: radial grid, layers, exact node
+positions), ``build`` (:func:`build_flight`: hexahedra or tetrahedra, Gmsh or numpy engine),
+``gmsh_engine`` and ``gmsh_session`` (the twisted extrusion; Gmsh's global state), ``flightmesh``
+(:class:`FlightMesh`: the skfem mesh with named boundaries and what morphing needs), ``morph`` (a new
+thickness profile without Gmsh), ``quality`` (scaled Jacobian, aspect ratio), ``measure`` (volume and
+tagged areas by quadrature), ``export`` (:func:`write_mesh` with meshio), ``errors`` (:class:`MeshError`).
+
 See docs/mesh.md for the geometry decisions (thickness normal to the face or axial,
 how worn material is removed, tags, morph limits).
 """

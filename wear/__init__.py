@@ -1,20 +1,29 @@
 """The paper's wear physics in plain numpy: fill height, kinematics, traction, Archard wear.
 
-No mesh, no FEM: this package imports only numpy (and scipy for root finding).
-Docstrings cite the paper's equation numbers and the errata decision taken;
+No mesh, no FEM: this package imports only numpy and scipy (``scipy.optimize`` only inside the
+calls that need it). Docstrings cite the paper's equation numbers and the errata decision taken;
 docs/wear-model.md collects them.
 
-Main entry points
-- parameters: :class:`FlightGeometry`, :class:`Bulk`, :class:`OperatingPoint`,
-  :class:`DutySchedule`, :class:`Archard`, :class:`Layer`,
-  :class:`LayeredHardness`, :class:`Kinematics`, :class:`WearCase`
-- :func:`fill_height`, :func:`fill_case`, :func:`eq17_printed` (Eqs. 11-14, 17, Table 1)
-- :func:`helix_angle`, :func:`limit_speed`, :func:`critical_speed_rpm`, :func:`sliding_speed` (Eqs. 3-8)
-- :func:`carrying_face_traction`, :func:`traction_function` (Eqs. 9-10; the FEM load)
-- :mod:`wear.fluctuation`: granular velocity fluctuations (Archard speed, mean friction)
-- :func:`depth_rate`, :func:`average_rates`, :func:`axial_thinning_rate` (Eqs. 1-2, 15-16, 23)
-- :mod:`wear.evolution`: thickness profile in time, layers, duty schedule
-- :func:`mass_flow_kg_per_s` (``wear.mass_flow``), :func:`din15262_power_w` (``wear.standard``)
+Modules and main entry points
+- ``params``: :class:`FlightGeometry`, :class:`Bulk`, :class:`OperatingPoint`,
+  :class:`DutySchedule`, :class:`Archard`, :class:`Layer`, :class:`LayeredHardness`,
+  :class:`Kinematics` (the kinematics options and the pressure model), :class:`WearCase`
+- ``fill``: :func:`fill_height`, :func:`fill_case`, :func:`eq17_printed` (Eqs. 11-14, 17, Table 1)
+- ``kinematics``: :func:`helix_angle`, :func:`limit_speed`, :func:`critical_speed_rpm`,
+  :func:`sliding_speed` (Eqs. 3-8)
+- ``traction``: :func:`bulk_motion`, :func:`carrying_face_traction`, :func:`traction_function`
+  (Eqs. 9-10; the FEM load), :func:`ring_bulk_omega` (the ring bulk rotation)
+- ``fluctuation``: granular velocity fluctuations (Archard speed, mean friction)
+- ``bulk_balance``: the steady bulk whose axial force and moment balances both close
+  (``Kinematics.pressure = "balance"``, the default preset's); ``equilibrium``: both balances
+  measured for any model
+- ``archard``: :func:`depth_rate`, :func:`average_rates`, :func:`axial_thinning_rate` (Eqs. 1-2,
+  15-16, 23); ``hardness``: HRC to HV to Pa
+- ``evolution``: the thickness profile in time, layers, duty schedule
+- ``drive``: the operating torque and power from the traction; ``standard``:
+  :func:`din15262_power_w`; ``mass_flow``: :func:`mass_flow_kg_per_s`
+- ``quadrature`` (radial panels at the integrands' kinks and poles) and ``roots``
+  (``bracketed_root``, the ring solve's and the life loop's root finder)
 """
 
 from .archard import AverageRates, average_rates, axial_thinning_rate, depth_rate, wear_intensity
