@@ -42,10 +42,9 @@ def throughput_kg_per_s(case: Case) -> float:
 
 
 def upper_bound_kg_per_s(case: Case) -> float:
-    """The same with v_z = n H / 60: the bulk does not rotate (an upper bound)."""
-    rho, pitch = case["bulk.density_kg_per_m3"], case["flight.pitch_m"]
-    ra, ri = case["flight.outer_radius_m"], case["flight.inner_radius_m"]
-    import math
-
-    area = math.pi * (ra * ra - ri * ri)
-    return sum(d.share * rho * d.fill * area * d.speed_rpm * pitch / 60.0 for d in case.duty)
+    """The same with v_z = n H / 60: the bulk does not rotate (an upper bound; ``wear.mass_flow``)."""
+    f, b, _ = _parts(case)
+    return sum(
+        d.share * mass_flow.upper_bound_kg_per_s(f, b, wear.OperatingPoint(speed_rpm=d.speed_rpm, fill=d.fill))
+        for d in case.duty
+    )
