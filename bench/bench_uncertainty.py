@@ -16,7 +16,7 @@ samples sharing their geometry keys with ``--lives every``), ``wall_s`` (the who
 bootstrap), ``lives_s``, ``s_per_life`` (lives_s x workers / lives_run), ``import_floor_s``
 (the bare imports, fastest of three fresh processes, in the same run), ``floor_ratio`` and
 ``target_met`` (wall_s <= 100 x the floor, issue 24 item 3), ``surrogate_error_estimate_rel``
-(the fit's error the output states), ``band_lives`` / ``band_rounds`` / ``bound_rel`` /
+(the fit's error the output states), ``band_lives`` / ``band_rounds`` / ``bound_log`` / ``bound_rel_max`` /
 ``band_max_rel_error`` (the full lives about each quantile, ``cases.uncertainty.bands``). With
 ``--verify``: every sample of A's full life (``run_samples``, no fit) and the relative error of the
 distribution's P(plan.risk) / P5 / P50 / P95 and of its worst life against it.
@@ -119,7 +119,7 @@ def main() -> None:
         "import_floor_s": round(floor, 3), "floor_ratio": round(wall / floor, 1),
         "target_met": wall <= 100.0 * floor, "overrides": a.set,
         "surrogate_error_estimate_rel": (dist.surrogate or {}).get("life_error_estimate_rel"),
-        "band_lives": band.get("band_lives"), "band_rounds": band.get("rounds"), "bound_rel": band.get("bound_rel"),
+        "band_lives": band.get("band_lives"), "band_rounds": band.get("rounds"), "bound_rel_max": band.get("bound_rel_max"), "bound_log": band.get("bound_log"),
         "bound_widened_to_log": band.get("bound_widened_to_log"), "band_max_rel_error": band.get("band_max_rel_error"),
         **check,
         "python": platform.python_version(), "machine": platform.machine(),

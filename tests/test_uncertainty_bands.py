@@ -42,7 +42,7 @@ def _run(g, s_true, s_fit, eps, max_hours=1e5):
         ran.extend(idx.tolist())
         return full[idx]
 
-    summary = exact_quantiles(Bounds(g, s_fit, max_hours), eps, QS, run_full, 0.0)
+    summary = exact_quantiles(Bounds(g, s_fit[:, None], max_hours, ("s",)), np.array([eps]), QS, run_full, 0.0)
     mixed = np.minimum(g, s_fit)
     mixed[ran] = full[ran]
     return full, mixed, ran, summary
@@ -67,7 +67,7 @@ def test_band_quantiles_are_the_full_lives_order_statistics():
 def test_a_fit_worse_than_its_bound_is_caught_and_widened():
     g, s_true, s_fit = _case(1000, 0.05, seed=3)  # scatter 5 %, stated bound 1.5 %
     full, mixed, ran, summary = _run(g, s_true, s_fit, 0.015)
-    assert summary["bound_widened_to_log"] > 0.015 and summary["rounds"] >= 2
+    assert summary["bound_widened_to_log"]["s"] > 0.015 and summary["rounds"] >= 2
     assert _quantiles(mixed) == _quantiles(full)
 
 
@@ -75,7 +75,7 @@ def test_a_fit_worse_than_its_bound_is_caught_and_widened():
 def test_steep_structural_criterion_quantiles_equal_full_lives(tmp_path):
     """Tip deflection governs (limit 3 um), its fit several per cent off (tests/test_uncertainty_surrogate.py):
     with the band's full lives the quantiles are the full lives', and the output says how many ran."""
-    case = load_case(LX200, ["failure.max_tip_deflection_m=3e-6"])
+    case = load_case(LX200, ["jam.enabled=false", "failure.max_tip_deflection_m=3e-6"])  # the operating scene
     exact = life_distribution(case, 48, seed=1, out_dir=tmp_path / "fit", lives="fitted")
     plain = life_distribution(case, 48, seed=1, out_dir=tmp_path / "fit", lives="fit-only", resume=True)
     out = run_samples(case, exact.design.keys, exact.design.a, tmp_path / "every")

@@ -1,11 +1,12 @@
 """The reported quantiles of a fitted distribution made exact: full lives only where the fit cannot place a sample.
 
-The fit (``surrogate``) gives every sample's structural trip s (fitted) and its geometric trip g (exact, the
-wear alone), so its life min(g, s). If every fitted trip is within a relative bound of its full life's,
-|log(s_full / s)| <= eps, every sample's full life lies in the interval [min(g, s e^-eps), min(g, s e^eps)]
-(a point where the geometric trip comes first by more than eps: the structural trips cannot govern it, no
-life needed). eps is :data:`SAFETY` x the fit's largest leave-one-out log error (or its nominal error, if
-larger), *measured*, and checked again on every life run here (below).
+The fit (``surrogate``) gives every sample's structural trips s_c (fitted) and its geometric trip g (exact,
+the wear alone), so its life min(g, min_c s_c). If every fitted trip is within a relative bound of its full
+life's, |log(s_c,full / s_c)| <= eps_c, every sample's full life lies in the interval
+[min(g, min_c s_c e^-eps_c), min(g, min_c s_c e^eps_c)] (a point where the geometric trip comes first by
+more than the bound: the structural trips cannot govern it, no life needed). eps_c is :data:`SAFETY` x the
+criterion's largest leave-one-out log error at the anchors (at least the nominal life's), *measured*, and
+checked again on every life run here (below).
 
 For a quantile p of n samples (the k-th order statistic, ``numpy.quantile(method="inverted_cdf")``) the
 full lives' k-th order statistic lies between the k-th smallest lower end A and the k-th smallest upper
@@ -41,22 +42,23 @@ MAX_ROUNDS = 6
 
 @dataclass(frozen=True, eq=False)
 class Bounds:
-    """Every sample's exact geometric trip ``g``, fitted structural trip ``s`` (hours, inf: none) and the
-    horizon: its life interval at a bound eps (module doc)."""
+    """Every sample's exact geometric trip ``g`` (n,), its fitted structural trips ``s`` (n, c; hours, inf:
+    none) of the criteria ``names`` and the horizon: its life interval at the bounds eps (c,) (module doc)."""
 
     g: np.ndarray
     s: np.ndarray
     max_hours: float
+    names: tuple[str, ...] = ()
 
     def _capped(self, t: np.ndarray) -> np.ndarray:
         return np.where(t <= self.max_hours * (1 + 1e-12), t, np.inf)
 
     def fitted(self) -> np.ndarray:
-        return self._capped(np.minimum(self.g, self.s))
+        return self._capped(np.minimum(self.g, self.s.min(axis=1, initial=np.inf)))
 
-    def interval(self, eps: float) -> tuple[np.ndarray, np.ndarray]:
-        lo = np.minimum(self.g, self.s * math.exp(-eps))
-        hi = np.minimum(self.g, self.s * math.exp(eps))
+    def interval(self, eps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        lo = np.minimum(self.g, (self.s * np.exp(-eps)).min(axis=1, initial=np.inf))
+        hi = np.minimum(self.g, (self.s * np.exp(eps)).min(axis=1, initial=np.inf))
         return self._capped(lo), self._capped(hi)
 
 
@@ -96,7 +98,7 @@ def _violations(full: np.ndarray, lo: np.ndarray, hi: np.ndarray, err: np.ndarra
 
 def exact_quantiles(
     bounds: Bounds,
-    eps: float,
+    eps: np.ndarray,
     quantiles: Sequence[float],
     run_full: Callable[[np.ndarray], np.ndarray],
     tol_hours: float,
@@ -119,7 +121,7 @@ def exact_quantiles(
         worst = max(worst, float(seen.max()))
         bad = _violations(full[idx], lo[idx], hi[idx], seen, tol_hours)
         if bad.max() > 0.0:
-            eps = SAFETY * float(bad.max())
+            eps = np.maximum(eps, SAFETY * float(bad.max()))
             lo, hi = bounds.interval(eps)
             known = (lo >= hi) & ~done
         lo_k, hi_k = np.where(done, full, lo), np.where(done, full, hi)
@@ -130,9 +132,9 @@ def exact_quantiles(
         "sample's life is within the bound of its fitted one",
         "quantiles": [float(p) for p in quantiles],
         "safety_factor": SAFETY,
-        "bound_log": eps0,
-        "bound_rel": math.expm1(eps0),
-        "bound_widened_to_log": eps if eps != eps0 else None,
+        "bound_log": dict(zip(bounds.names, map(float, eps0))),
+        "bound_rel_max": math.expm1(float(np.max(eps0, initial=0.0))),
+        "bound_widened_to_log": dict(zip(bounds.names, map(float, eps))) if np.any(eps != eps0) else None,
         "band_lives": int(done.sum()),
         "rounds": rounds,
         "unresolved": int(need.sum()),

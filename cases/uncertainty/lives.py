@@ -2,7 +2,8 @@
 
 ``every``: each group of samples sharing its geometry keys runs one full life (``run.run_samples``;
 the rate keys scaled exactly, ``scaling``). ``fitted``: full lives only at the surrogate's anchors
-and the nominal case (``surrogate``: the wear, the geometric criteria and the rate keys exact for
+and the nominal case, each run on to locate every criterion's trip (``life.locate_all_trips``: a life
+otherwise ends at its governing trip) (``surrogate``: the wear, the geometric criteria and the rate keys exact for
 every sample, ``wear_trips``; the structural trip times fitted, their error measured and reported).
 Then the reported quantiles (P5, P50, P95 and ``plan.risk``'s) are made the full lives' own: full lives
 for the samples the fit cannot place on their side of each quantile within a measured bound (``bands``;
@@ -64,7 +65,8 @@ def fitted_lives(
     keys = tuple(u.key for u in uncertain)
     m = anchors or default_anchors(len(geometry_columns(base, keys)))
     anc = anchor_values(base, uncertain, m, seed)
-    out = run_samples(case, keys, np.vstack([anc, values[-1:]]), out_dir, **run)
+    located = case.with_overrides({"life.locate_all_trips": True})  # every structural trip, for the fit
+    out = run_samples(located, keys, np.vstack([anc, values[-1:]]), out_dir, **run)
     full = out["rows"]
     t0 = time.perf_counter()
     wear_all = wear_trips(base, keys, np.vstack([anc, values]))
@@ -88,26 +90,26 @@ def _band_lives(case: Case, sur, values: np.ndarray, wear, quantiles: Sequence[f
     """The full lives ``bands.exact_quantiles`` asks for ({row: its full row}) and its summary."""
     trips = sur.trips(values, wear)
     geo = [t for c, t in trips.items() if c in wear.trips]
-    struct = [t for c, t in trips.items() if c not in wear.trips]
-    inf = np.full(values.shape[0], np.inf)
-    bounds = Bounds(
-        np.minimum.reduce(geo) if geo else inf, np.minimum.reduce(struct) if struct else inf, case["life.max_hours"]
-    )
+    names = tuple(c for c in trips if c not in wear.trips)
+    n = values.shape[0]
+    struct = np.column_stack([trips[c] for c in names]) if names else np.full((n, 0), np.inf)
+    bounds = Bounds(np.minimum.reduce(geo) if geo else np.full(n, np.inf), struct, case["life.max_hours"], names)
     got: dict[int, dict[str, Any]] = {}
 
     def run_full(idx: np.ndarray) -> np.ndarray:
-        keys = sur.keys
-        res = run_samples(case, keys, values[idx], out_dir / f"band-{len(got)}", **run)
+        res = run_samples(case, sur.keys, values[idx], out_dir / f"band-{len(got)}", **run)
         got.update(zip(idx.tolist(), res["rows"]))
         return lives_array(res["rows"])[0]
 
-    summary = exact_quantiles(bounds, error_bound(sur), quantiles, run_full, case["life.tolerance_hours"])
+    summary = exact_quantiles(bounds, error_bounds(sur, names), quantiles, run_full, case["life.tolerance_hours"])
     return got, summary
 
 
-def error_bound(sur) -> float:
-    """eps of ``bands``: ``bands.SAFETY`` x the largest leave-one-out log error of a fitted trip, or the
-    nominal life's log error if larger."""
-    loo = [float(np.max(np.abs(np.log1p(f.loo_rel)))) for f in sur.fits if f.coef is not None and f.loo_rel.size]
+def error_bounds(sur, names: Sequence[str]) -> np.ndarray:
+    """eps_c of ``bands`` for each structural criterion of ``names``: ``bands.SAFETY`` x its largest
+    leave-one-out log error at the anchors, at least the nominal life's log error (0: a criterion that tripped
+    at no anchor, taken as not tripping)."""
     nominal = float(sur.checks.get("nominal_rel_error", 0.0))
-    return SAFETY * max([*loo, math.log1p(nominal) if math.isfinite(nominal) else math.inf, 0.0])
+    floor = math.log1p(nominal) if math.isfinite(nominal) else math.inf
+    loo = {f.criterion: float(np.max(np.abs(np.log1p(f.loo_rel)))) for f in sur.fits if f.loo_rel.size}
+    return SAFETY * np.array([max(loo.get(c, 0.0), floor) for c in names])
