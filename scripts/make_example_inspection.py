@@ -19,7 +19,7 @@ import numpy as np
 from cases import load_case
 from cases.input.adapters import wear_setup
 
-HOURS = 700.0
+HOURS = 400.0  # before the default life (634.9 h, jam_patch_stress) so the restart has a life left
 SCATTER_M = 0.02e-3
 SEED = 700
 RADII_M = np.linspace(0.020, 0.100, 9)
