@@ -4,6 +4,7 @@ Prints one JSON line per measured run::
 
     python bench/bench_uncertainty.py                      # 1,000 samples of cases/lx200.toml, 2 processes
     python bench/bench_uncertainty.py --verify             # ... and every sample's full life, compared
+    python bench/bench_uncertainty.py --samples 100 --seed 1 --verify   # the jam-on default: bands against full lives
     python bench/bench_uncertainty.py --set jam.enabled=true --lives every
     python bench/bench_uncertainty.py --samples 64 --workers 1
     python bench/bench_uncertainty.py --k-only             # only K uncertain: one life for every sample
@@ -79,6 +80,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default=str(ROOT / "cases" / "lx200.toml"))
     ap.add_argument("--samples", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--executor", default="processes", choices=("processes", "dask", "serial"))
     ap.add_argument("--runner", default="cases.life:run_design")
@@ -102,7 +104,7 @@ def main() -> None:
         case = load_case(path, a.set)
         floor = import_floor()
         t0 = time.perf_counter()
-        dist = life_distribution(case, a.samples, out_dir=Path(tmp) / "run", runner=a.runner,
+        dist = life_distribution(case, a.samples, seed=a.seed, out_dir=Path(tmp) / "run", runner=a.runner,
                                  backend=Backend(a.executor, workers=a.workers), lives=a.lives)
         wall = time.perf_counter() - t0
         check = verify(case, dist, a, Path(tmp) / "every") if a.verify else {}
@@ -111,7 +113,7 @@ def main() -> None:
     band = (dist.surrogate or {}).get("exact_quantiles") or {}
     print(json.dumps({
         "bench": "uncertainty", "case": Path(a.case).name, "k_only": a.k_only, "runner": a.runner,
-        "executor": a.executor, "workers": a.workers, "samples": a.samples,
+        "executor": a.executor, "workers": a.workers, "samples": a.samples, "seed": a.seed,
         "samples_total": c["samples_total"], "groups": c["groups"], "lives_run": c["lives_run"],
         "wall_s": round(wall, 2), "lives_s": round(c["seconds"], 2),
         "s_per_life": round(c["seconds"] * a.workers / max(c["lives_run"], 1), 4),
