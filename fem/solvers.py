@@ -14,6 +14,7 @@ import math
 import os
 import sys
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,6 +23,11 @@ import scipy.sparse.linalg as spla
 from .blocks import upper_blocks, upper_triangle
 from .cache import array_key
 from .errors import FemError, out_of_range
+from .pardiso import BLOCK_IPARM as BLOCK_IPARM  # fem.pardiso's names, importable here as before
+from .pardiso import KEPT as KEPT
+from .pardiso import KEPT_ORDERING as KEPT_ORDERING
+from .pardiso import KeptAnalysis as KeptAnalysis
+from .pardiso import solve_once
 
 #: Memory of a direct solve per unknown: the peak resident memory of a cold ``fem.solve``
 #: (one-thread PARDISO, open HexS2 turns) above the process after imports and meshing, measured up
@@ -107,7 +113,7 @@ def check_size(n_dofs: int, memory_bytes: float | None = None) -> None:
         )
 
 
-_PARDISO = []
+_PARDISO: list[Any] = []
 
 
 def _pardiso():
@@ -206,22 +212,13 @@ def _blocked(k: sp.spmatrix) -> bool:
     )
 
 
-#: PARDISO's parameters for the 3 x 3 block input (1-based numbers, as in MKL's manual):
-#: 1 = user values; 2 = METIS nested dissection (the default); 10 = pivot perturbation 1e-8
-#: (the symmetric default); 18 = -1, report nnz(L); 35 = 1, zero-based indices (then MKL reads
-#: each block row-major, as scipy stores it); 37 = 3, the matrix in BSR format with 3 x 3
-#: blocks. Everything else 0 = default (no scaling or matching, in-core, iterative refinement
-#: only after perturbed pivots, which a positive definite matrix does not produce).
-BLOCK_IPARM = {1: 1, 2: 2, 10: 8, 18: -1, 35: 1, 37: 3}
-
-
 def _pardiso_blocks(lib, ku: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     """Solve K u = f with MKL PARDISO (``lib``: the libmkl_rt that pypardiso loaded), real symmetric
     positive definite (mtype 2), on K's upper block triangle ``ku`` (:func:`fem.blocks.upper_blocks`,
     ``fem.blocks.UpperScatter``) in PARDISO's BSR input
     (``iparm[36] = 3``, zero-based): analysis, factorisation and solve in one call (phase 13),
     then all of its memory released (phase -1); up to :data:`KEEP_ANALYSIS_DOFS` the analysis is
-    kept for the next solve of the same pattern (:class:`KeptAnalysis`). pypardiso's ``solve``
+    kept for the next solve of the same pattern (``fem.pardiso.KEPT``). pypardiso's ``solve``
     takes CSR or CSC only, hence these calls.
 
     On the block input the fill-reducing ordering and the symbolic factorisation work on the node
@@ -236,21 +233,10 @@ def _pardiso_blocks(lib, ku: sp.bsr_matrix, f: np.ndarray) -> np.ndarray:
     if ku.shape[0] <= KEEP_ANALYSIS_DOFS:
         err = KEPT.solve(lib, (nbr, array_key(ia), array_key(ja)), data, ia, ja, b, x)
     else:
-        pt, iparm = np.zeros(64, dtype=np.int64), _block_iparm()
-        err = _pardiso_call(lib, pt, 13, nbr, data, ia, ja, iparm, b, x)
-        _pardiso_call(lib, pt, -1, nbr, data, ia, ja, iparm, b, x)  # bounded memory: keep no factorisation
+        err = solve_once(lib, nbr, data, ia, ja, b, x)  # bounded memory: keep no factorisation
     if err != 0:
         raise _ill_conditioned(ku.shape[0], f"not computed (PARDISO error code {err})")
     return x
-
-
-def _block_iparm(ordering: int = BLOCK_IPARM[2]) -> np.ndarray:
-    """:data:`BLOCK_IPARM` as PARDISO's zero-based array, with the fill-reducing ``ordering`` (iparm 2)."""
-    iparm = np.zeros(64, dtype=np.int32)
-    for i, v in BLOCK_IPARM.items():
-        iparm[i - 1] = v
-    iparm[1] = ordering
-    return iparm
 
 
 #: Up to this many unknowns PARDISO's analysis of a block pattern (METIS ordering and symbolic
@@ -259,72 +245,6 @@ def _block_iparm(ordering: int = BLOCK_IPARM[2]) -> np.ndarray:
 #: repeated solves are morphed meshes of one topology: the life loop's jam scene (10,752 DOFs),
 #: the result equal to a fresh analysis' to 1e-15. Above it every solve keeps nothing (memory bounded).
 KEEP_ANALYSIS_DOFS = 20_000
-#: PARDISO's fill-reducing ordering (iparm 2) of a kept analysis: 0 = minimum degree, which gives
-#: the jam scene's strip-like 10,752-DOF open turn a smaller factor than METIS; above
-#: :data:`KEEP_ANALYSIS_DOFS` METIS stays (minimum degree is slower on full turns; docs/benchmarks.md,
-#: "Measurements behind the code").
-KEPT_ORDERING = 0
-
-
-class KeptAnalysis:
-    """The one kept PARDISO analysis (:data:`KEEP_ANALYSIS_DOFS`): its pattern's key and MKL handle."""
-
-    def __init__(self):
-        self.key, self.pt, self.iparm, self.args = None, None, None, None
-
-    def release(self, lib) -> None:
-        """Free all of PARDISO's memory for the kept pattern (phase -1)."""
-        if self.key is not None:
-            _pardiso_call(lib, self.pt, -1, *self.args)
-        self.key = self.pt = self.iparm = self.args = None
-
-    def solve(self, lib, key, data, ia, ja, b, x) -> int:
-        """Solve with the analysis of ``key`` (made first when another pattern is kept); the error code."""
-        n = ia.size - 1
-        if key != self.key:
-            self.release(lib)
-            self.pt, self.iparm = np.zeros(64, dtype=np.int64), _block_iparm(KEPT_ORDERING)
-            err = _pardiso_call(lib, self.pt, 11, n, data, ia, ja, self.iparm, b, x)
-            # the arrays phase -1 is called with later (it reads none of their values)
-            self.key, self.args = key, (n, data, ia.copy(), ja.copy(), self.iparm, b, x)
-            if err != 0:
-                self.release(lib)
-                return err
-        err = _pardiso_call(lib, self.pt, 23, n, data, ia, ja, self.iparm, b, x)
-        _pardiso_call(lib, self.pt, 0, n, data, ia, ja, self.iparm, b, x)  # release the factor, keep the analysis
-        if err != 0:
-            self.release(lib)
-        return err
-
-
-KEPT = KeptAnalysis()
-
-
-def _pardiso_call(lib, pt, phase: int, n: int, data, ia, ja, iparm, b, x) -> int:
-    """One call of MKL's ``pardiso`` (maxfct = mnum = 1, mtype = 2, one right-hand side)."""
-    i32 = ctypes.POINTER(ctypes.c_int32)
-    f64 = ctypes.POINTER(ctypes.c_double)
-    one = ctypes.c_int32(1)
-    err = ctypes.c_int32(0)
-    lib.pardiso(
-        pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)),
-        ctypes.byref(one),
-        ctypes.byref(one),
-        ctypes.byref(ctypes.c_int32(2)),
-        ctypes.byref(ctypes.c_int32(phase)),
-        ctypes.byref(ctypes.c_int32(n)),
-        data.ctypes.data_as(f64),
-        ia.ctypes.data_as(i32),
-        ja.ctypes.data_as(i32),
-        np.zeros(0, dtype=np.int32).ctypes.data_as(i32),
-        ctypes.byref(one),
-        iparm.ctypes.data_as(i32),
-        ctypes.byref(ctypes.c_int32(0)),
-        b.ctypes.data_as(f64),
-        x.ctypes.data_as(f64),
-        ctypes.byref(err),
-    )
-    return int(err.value)
 
 
 def symmetric_from_upper(ku: sp.spmatrix) -> sp.csr_matrix:

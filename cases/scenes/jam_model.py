@@ -148,16 +148,16 @@ def focus_nodes(
     h = half_angle_rad / steps
     fine = FINE_ZONE * half_angle_rad
     n_fine = int(math.ceil(fine / h))
-    side = list(h * np.arange(n_fine + 1))
+    steps_out: list[float] = list(h * np.arange(n_fine + 1))  # angles from the centre, growing
     step = h
     limit = min(centre_rad, extent_rad - centre_rad)
-    while side[-1] < limit:
+    while steps_out[-1] < limit:
         step = min(step * GROWTH, MAX_STEP_RAD)
-        side.append(side[-1] + step)
-    side[-1] = limit  # the end node exactly; a sliver last step is merged
-    if len(side) > 2 and side[-1] - side[-2] < 0.3 * (side[-2] - side[-3]):
-        del side[-2]
-    side = np.asarray(side)
+        steps_out.append(steps_out[-1] + step)
+    steps_out[-1] = limit  # the end node exactly; a sliver last step is merged
+    if len(steps_out) > 2 and steps_out[-1] - steps_out[-2] < 0.3 * (steps_out[-2] - steps_out[-3]):
+        del steps_out[-2]
+    side = np.asarray(steps_out)
     nodes = np.unique(np.concatenate((centre_rad - side, centre_rad + side)))
     return np.clip(nodes / extent_rad, 0.0, 1.0)
 
@@ -212,6 +212,11 @@ class JamModel:
         self.solver = case["fem.solver"]
         new_flight = adapters.new_flight_profile(case)
         patch = self.setup.patch(self.setup.outer_radius_m)
+        if patch is None:  # the mesh is refined about the patch: without one there is no jam scene
+            raise CaseError(
+                f"jam lump overhang on the new flight = {self.setup.overhang_m(self.setup.outer_radius_m):.4g} m "
+                "(jam.lump_size_m - casing.clearance_m): allowed > 0 for the jam scene (the lump passes the gap)"
+            )
         nodes = focus_nodes(patch.half_angle_rad, choice.patch_steps)
         from .budget import check
 
