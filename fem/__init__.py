@@ -13,11 +13,12 @@ Public API::
 ``fem`` imports ``mesh`` at most, never ``wear`` or ``cases``: the traction arrives as a
 plain callable ``traction(r_m) -> (pressure_pa, shear_pa)``. See docs/fem.md.
 
-Modules: ``analysis`` (``solve`` and the topology it caches), ``assembly`` (batched element stiffness
+Modules: ``analysis`` (``solve``: assembly, solve, recovery), ``assembly`` (batched element stiffness
 as 3 x 3 node blocks), ``blocks`` (the node-block pattern, the constraint map, the upper-triangle
 scatter PARDISO reads), ``cells`` and ``facets`` (cell and facet quadrature data of a morphed mesh),
 ``constraints`` (clamp and periodic ends), ``elements`` (the elements offered, their quadrature),
 ``loads`` (:class:`Loads`: traction, pressure, contact patch, centrifugal and gravity loads),
+``topologies`` (the :class:`Topology` a solve caches: DOF numbering, pattern, constraints),
 ``material``, ``meshlike`` (what a flight mesh must offer), ``recovery`` (stresses at quadrature points
 and vertices), ``shaft`` and ``weld`` (the shaft's side: nodal forces, reactions, the linearised weld
 stress), ``sections`` (linearised stress on through-thickness lines), ``plate`` (the closed-form annular

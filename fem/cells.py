@@ -219,7 +219,7 @@ def physical_gradients(p: np.ndarray, t: np.ndarray, ref: CellReference) -> tupl
 class Numbering:
     """skfem's DOF numbering of ``elem`` on ``mesh`` with the DOF locations, without a CellBasis.
 
-    The part of a basis that ``fem.analysis.topology`` needs (``N``, ``element_dofs``,
+    The part of a basis that ``fem.topologies.topology`` needs (``N``, ``element_dofs``,
     ``doflocs``, ``get_dofs(facets)``, :meth:`facet_dofs`): skfem's own ``Dofs`` object, and the
     DOF locations by the mesh's geometric map at the element's reference DOF points (as
     :meth:`CellValues.doflocs`), without a stock CellBasis' mapping evaluations. Equal to the

@@ -22,8 +22,8 @@ from .recovery import (
 from .weld import WeldStress, linearised
 
 if TYPE_CHECKING:
-    from .analysis import Topology
     from .recovery import Stresses
+    from .topologies import Topology
 
 
 def _angles(x: np.ndarray, start_rad: float, geometry: HelicoidGeometry, t_mid: float) -> np.ndarray:

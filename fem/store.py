@@ -46,7 +46,7 @@ DEFAULT_MAX_MB = 200.0
 #: Files kept in the store at most (each open turn's topology is 5-10 MB).
 MAX_FILES = 32
 #: The sources whose code decides what is stored (a change to any of them changes every name).
-SOURCES = ("analysis.py", "blocks.py", "cells.py", "constraints.py", "elements.py", "store.py")
+SOURCES = ("blocks.py", "cells.py", "constraints.py", "elements.py", "store.py", "topologies.py")
 FORMAT = "flightlife-store-1"
 
 

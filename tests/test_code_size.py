@@ -44,11 +44,7 @@ def test_the_measure_counts_lines_of_a_known_source(tmp_path):
 #: ("kind path:name": lines). Paid by the owners this session (split by named steps, then take the line
 #: off); the list must reach zero. The test fails on anything over its limit that is not listed, on a
 #: listed item that grew beyond its recorded size, and on a listed item back within its limit (stale).
-FORMAT_DEBT: dict[str, int] = {
-    "function fem/analysis.py:solve": 61,
-    "module fem/analysis.py": 511,
-    "module fem/solvers.py": 415,
-}
+FORMAT_DEBT: dict[str, int] = {}
 
 
 def over_limits(measured: list[tuple[str, str, int]], debt: dict[str, int]) -> list[str]:

@@ -7,8 +7,8 @@ import pytest
 
 import fem
 import mesh as meshpkg
-from fem import analysis, store
-from fem.analysis import topology
+from fem import store, topologies
+from fem.topologies import topology
 
 MAT = fem.Material()
 
@@ -16,9 +16,9 @@ MAT = fem.Material()
 @pytest.fixture()
 def folder(tmp_path, monkeypatch):
     monkeypatch.setenv(store.ENV, str(tmp_path / "store"))
-    analysis.TOPOLOGIES.clear()
+    topologies.TOPOLOGIES.clear()
     yield tmp_path / "store"
-    analysis.TOPOLOGIES.clear()
+    topologies.TOPOLOGIES.clear()
 
 
 ARRAYS = {"scalar": np.asarray(7, dtype=np.int32), "empty": np.zeros((0, 3)), "bools": np.array([True, False]),
@@ -89,16 +89,16 @@ def _open_turn():
 def test_a_stored_topology_equals_the_built_one_and_solves_the_same(folder, monkeypatch):
     """A second process (here: an emptied in-memory cache) reads the open model's topology from the
     file: every index map equal to the built one, and the same displacement to the bit."""
-    monkeypatch.setattr(analysis, "STORE_MIN_BUILD_S", 0.0)
+    monkeypatch.setattr(topologies, "STORE_MIN_BUILD_S", 0.0)
     fm = _open_turn()
     built = topology(fm, "HexS2", "open")
     assert len(list(folder.glob("topology-*.bin"))) == 1
     loads = fem.Loads(uniform_pressure_pa=1e4)
     u_built = fem.solve(fm, MAT, loads, ends="open").dof_displacement_m
-    analysis.TOPOLOGIES.clear()
-    monkeypatch.setattr(analysis, "_build_topology", lambda *a, **k: pytest.fail("built again"))
+    topologies.TOPOLOGIES.clear()
+    monkeypatch.setattr(topologies, "_build_topology", lambda *a, **k: pytest.fail("built again"))
     read = topology(fm, "HexS2", "open")
-    a, b = analysis._topology_arrays(built), analysis._topology_arrays(read)
+    a, b = topologies._topology_arrays(built), topologies._topology_arrays(read)
     assert set(a) == set(b)
     for k in a:
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)
@@ -108,6 +108,6 @@ def test_a_stored_topology_equals_the_built_one_and_solves_the_same(folder, monk
 
 
 def test_a_quick_topology_is_not_stored(folder, monkeypatch):
-    monkeypatch.setattr(analysis, "STORE_MIN_BUILD_S", 1e9)
+    monkeypatch.setattr(topologies, "STORE_MIN_BUILD_S", 1e9)
     topology(_open_turn(), "HexS2", "open")
     assert not folder.exists() or not list(folder.glob("*.bin"))
