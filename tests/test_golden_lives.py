@@ -43,13 +43,19 @@ def test_golden_life(key):
     assert got["governing_criterion"] == want["governing_criterion"]
     assert got["scene_solves"] == want["scene_solves"]
     assert got["structural_evaluations"] == want["structural_evaluations"]
-    assert set(got["trip_hours"]) == set(want["trip_hours"])
-    for name, hours in want["trip_hours"].items():
+    _same_hours(got["trip_hours"], want["trip_hours"])
+    _same_hours(got["not_before_hours"], want["not_before_hours"])
+
+
+def _same_hours(got: dict, want: dict) -> None:
+    """Each criterion's hours equal to 1e-9, and None (not located / not bounded) exactly where pinned; not
+    pytest.approx, which refuses None from pytest 9.2 on."""
+    assert set(got) == set(want)
+    for name, hours in want.items():
         if hours is None:
-            assert got["trip_hours"][name] is None, name
+            assert got[name] is None, name
         else:
-            assert math.isclose(got["trip_hours"][name], hours, rel_tol=1e-9), (name, got["trip_hours"][name], hours)
-    assert got["not_before_hours"] == pytest.approx(want["not_before_hours"], rel=1e-9)
+            assert got[name] is not None and math.isclose(got[name], hours, rel_tol=1e-9), (name, got[name], hours)
 
 
 @pytest.mark.slow
