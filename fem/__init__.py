@@ -22,7 +22,8 @@ scatter PARDISO reads), ``cells`` and ``facets`` (cell and facet quadrature data
 ``material``, ``meshlike`` (what a flight mesh must offer), ``recovery`` (stresses at quadrature points
 and vertices), ``shaft`` and ``weld`` (the shaft's side: nodal forces, reactions, the linearised weld
 stress), ``sections`` (linearised stress on through-thickness lines), ``plate`` (the closed-form annular
-plate), ``solvers`` (the direct solvers and the memory guard), ``cache``, ``store`` (topologies kept in
+plate), ``solvers`` (the direct solvers and the memory guard),
+``pardiso`` (MKL PARDISO through ctypes on the block triangle: one solve, the kept analysis), ``cache``, ``store`` (topologies kept in
 memory and on disk), ``threads`` (the element loops' worker threads), ``inp`` (the CalculiX deck),
 ``errors``.
 """
