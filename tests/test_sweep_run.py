@@ -37,6 +37,23 @@ def expected_life_hours(speed_rpm: float, pitch_m: float, thickness_m: float, ha
     return 1e7 * thickness_m * (3.0 if hardfaced else 1.0) / (speed_rpm * pitch_m)
 
 
+def _wait_for_a_design_queued_behind(timeout_s: float = 20.0) -> None:
+    """On a Dask worker, wait until another design is assigned to it too (queued behind this one), so that
+    the crash takes that design down with it every time, as a crash on a busy worker does; elsewhere (a
+    rerun alone in a fresh process) return at once."""
+    try:
+        from distributed import get_worker
+        worker = get_worker()
+    except (ImportError, ValueError):  # not a Dask worker's task
+        return
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        states = [ts.state for ts in list(worker.state.tasks.values())]
+        if sum(st in ("ready", "constrained", "executing") for st in states) >= 2:
+            return
+        time.sleep(0.01)
+
+
 def closed_form(case) -> dict:
     """Deterministic stand-in runner; pitch 0.3 m is a 'mesh failure', speed 400 rpm a user error."""
     delay = float(os.environ.get("FLIGHTLIFE_TEST_DELAY_S", "0"))
@@ -44,6 +61,7 @@ def closed_form(case) -> dict:
         time.sleep(delay)
     n, h, t = case["operation.speed_rpm"], case["flight.pitch_m"], case["flight.thickness_m"]
     if h == 0.35 and os.environ.get("FLIGHTLIFE_TEST_CRASH") == "1":
+        _wait_for_a_design_queued_behind()
         os._exit(3)  # a hard crash of the worker process (as a segfault in Gmsh would be)
     if h == 0.3:
         raise RuntimeError(f"Gmsh: could not mesh the helicoid at pitch {h}\n(second line)")
@@ -182,19 +200,44 @@ def test_a_design_that_kills_its_dask_worker_is_recorded_and_the_sweep_goes_on(t
     import dask
 
     monkeypatch.setenv("FLIGHTLIFE_TEST_CRASH", "1")
-    sw = load_sweep(sweep_file(tmp_path, '"flight.pitch_m" = [0.15, 0.35, 0.2]\n"operation.speed_rpm" = [200, 250]\n'))
-    # the LocalCluster's scheduler runs in this process: give up on a design after 1 retry
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        res = run_sweep(sw, tmp_path / "out", backend=Backend("dask", workers=2), runner=RUNNER,
+    # in this order: pitch 0.35 crashes, 0.15, 0.2 and 0.25 are good
+    sw = load_sweep(sweep_file(tmp_path, '"flight.pitch_m" = [0.35, 0.15, 0.2, 0.25]\n'))
+    # the LocalCluster's scheduler runs in this process: give up on a design after 1 retry; one worker, one
+    # thread, two designs assigned to it (worker-saturation 1.1: the one running and the next, in sweep order,
+    # queued behind it); the crash waits for the design behind it, so both times the crashing design kills
+    # its worker, the good design queued behind it (0.15) is killed too and Dask ends both as KilledWorker
+    config = {"distributed.scheduler.allowed-failures": 1, "distributed.scheduler.worker-saturation": 1.1}
+    with dask.config.set(config):
+        res = run_sweep(sw, tmp_path / "out", backend=Backend("dask", workers=1), runner=RUNNER,
                         progress=False)
-    assert (res.n_run, res.n_ok, res.n_error) == (6, 4, 2)
     df = read_results(tmp_path / "out")
+    assert (res.n_run, res.n_ok, res.n_error) == (4, 3, 1), df[["label", "status", "error"]].to_string()
     bad = df[df["flight.pitch_m"] == 0.35]
     assert set(bad["error_type"]) == {"KilledWorker"} and set(bad["user_error"]) == {0}
-    assert all(e.startswith("a worker process died running this design (a crash, e.g. in Gmsh): "
-                            "Attempted to run task") for e in bad["error"])
+    assert all(e.startswith("a worker process died running this design (a crash, e.g. in Gmsh), and so did "
+                            "its rerun alone in a fresh process (exit code 3): Attempted to run task")
+               for e in bad["error"])
     good = df[df["flight.pitch_m"] != 0.35]
     assert set(good["status"]) == {"ok"}
+    case = {d.design_id: d.case for d in sw.designs}
+    for _, r in good.iterrows():
+        c = case[r["design_id"]]
+        assert r["life_hours"] == pytest.approx(expected_life_hours(
+            c["operation.speed_rpm"], c["flight.pitch_m"], c["flight.thickness_m"], c["hardfacing.enabled"]),
+            rel=1e-15)
+    # the designs queued behind a crash were rerun alone and say so; the others ran once on Dask
+    rerun = "rerun alone in a fresh process, its Dask workers having died while it was assigned to them"
+    assert set(bad["rerun"]) == {f"{rerun}: died (exit code 3)"}
+    assert list(good.loc[good["flight.pitch_m"] == 0.15, "rerun"]) == [f"{rerun}: ok"]
+    assert good.loc[good["flight.pitch_m"] != 0.15, "rerun"].isna().all()
+    # retried without the crash, the killed design is ok and loses its rerun's note; the rest is kept
+    monkeypatch.delenv("FLIGHTLIFE_TEST_CRASH")
+    res = run_sweep(sw, tmp_path / "out", backend=Backend("serial"), runner=RUNNER, resume=True,
+                    retry_errors=True, progress=False)
+    assert (res.n_run, res.n_ok, res.n_skipped) == (1, 1, 3)
+    again = read_results(tmp_path / "out").set_index("design_id")
+    assert set(again["status"]) == {"ok"} and again.loc[bad["design_id"], "rerun"].isna().all()
+    assert again.loc[good["design_id"], "rerun"].equals(good.set_index("design_id")["rerun"])
 
 
 def _free_port() -> int:

@@ -14,8 +14,13 @@ stops its workers.
   nannies set ``OMP_NUM_THREADS`` / ``MKL_NUM_THREADS`` / ``OPENBLAS_NUM_THREADS``
   to 1 before a worker starts (``distributed.nanny.pre-spawn-environ``; pinned
   here explicitly for a LocalCluster). A worker that dies on a design is
-  restarted by its nanny; after Dask's retries the design is recorded as an
-  error (``KilledWorker``) and the sweep goes on.
+  restarted by its nanny. Dask counts a death against every design assigned to
+  that worker (running or queued behind the one running), so after its retries
+  (``distributed.scheduler.allowed-failures``) a good design that was merely
+  queued there ends as ``KilledWorker`` too: each such design is rerun once,
+  alone in a fresh process on this machine (:class:`Alone`), while the sweep
+  goes on. Only a design that kills that process too is recorded as an error
+  (``KilledWorker``); the row's ``rerun`` says how its rerun ended.
 """
 
 from __future__ import annotations
@@ -23,16 +28,20 @@ from __future__ import annotations
 import logging
 import os
 import re
+import socket
+from collections import deque
 from collections.abc import Generator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from multiprocessing import get_context
+from multiprocessing.connection import wait
 from typing import Any
 
 from ..input.errors import CaseError
-from .execute import BLAS_ENV, one_line, pin_blas_threads, run_task
+from .execute import BLAS_ENV, one_line, pin_blas_threads, run_pickled, run_task
 
 KINDS = ("dask", "processes", "serial")
 
@@ -159,34 +168,139 @@ def connect_client(backend: Backend):
     return Client(cluster), cluster
 
 
+#: the ``rerun`` of a design that Dask ended as ``KilledWorker``, before how the rerun ended
+RERUN = "rerun alone in a fresh process, its Dask workers having died while it was assigned to them"
+
+#: how long the driver waits on a rerun before it looks at Dask's finished designs again (seconds)
+RERUN_POLL_S = 0.05
+
+
+class Alone:
+    """Designs Dask ended as ``KilledWorker``, rerun one at a time, each alone in a fresh spawned process of
+    this machine (its BLAS pools pinned; it ends when the driver does), with the same runner: Dask blames a
+    worker's death on every design assigned to it, the crashing one and those queued behind it."""
+
+    def __init__(self) -> None:
+        self._waiting: deque[tuple[Mapping[str, Any], str]] = deque()
+        self._task: Mapping[str, Any] = {}
+        self._killed = ""  # Dask's KilledWorker, one line
+        self._proc: Any = None
+        self._recv: Any = None
+
+    @property
+    def busy(self) -> bool:
+        return self._proc is not None
+
+    def add(self, task: Mapping[str, Any], killed: str) -> None:
+        self._waiting.append((task, killed))
+        self._start()
+
+    def _start(self) -> None:
+        if self._proc is not None or not self._waiting:
+            return
+        import cloudpickle  # with distributed; pickles a runner given as a callable, as Dask does
+
+        self._task, self._killed = self._waiting.popleft()
+        ctx = get_context("spawn")
+        self._recv, send = ctx.Pipe(duplex=False)
+        payload = cloudpickle.dumps(self._task)
+        self._proc = ctx.Process(target=run_pickled, args=(payload, send, os.getpid()), name="flightlife-rerun")
+        with _env(BLAS_ENV):
+            self._proc.start()
+        send.close()  # the child holds the only sending end: its death reads as end of file
+
+    def wait(self, timeout_s: float) -> None:
+        """Until the rerun has sent its row or died, at most ``timeout_s``."""
+        if self._proc is not None:
+            wait([self._recv, self._proc.sentinel], timeout_s)
+
+    def finished(self) -> Generator[dict[str, Any], None, None]:
+        """The row of the rerun, if it has ended (the next one started)."""
+        if self._proc is None or not self._recv.poll():
+            return
+        try:
+            row = self._recv.recv()
+        except EOFError:  # it died before it sent its row
+            row = None
+        self._proc.join()
+        code, pid = self._proc.exitcode, self._proc.pid
+        self._recv.close()
+        self._proc = None
+        task, killed = self._task, self._killed
+        self._start()
+        if row is not None:
+            row["rerun"] = f"{RERUN}: {row['status']}"
+            yield row
+            return
+        died = f"signal {-code}" if code < 0 else f"exit code {code}"
+        yield {
+            "design_id": task["design_id"],
+            "status": "error",
+            "error": "a worker process died running this design (a crash, e.g. in Gmsh), and so did its rerun "
+            f"alone in a fresh process ({died}): {killed}",
+            "error_type": "KilledWorker",
+            "user_error": 0,
+            "rerun": f"{RERUN}: died ({died})",
+            "worker": f"{socket.gethostname()}:{pid}",
+            "finished_utc": datetime.now(UTC).isoformat(timespec="milliseconds"),
+        }
+
+    def close(self) -> None:
+        """The rerun running ended, the waiting ones dropped (their designs stay pending)."""
+        self._waiting.clear()
+        if self._proc is not None:
+            self._proc.kill()
+            self._proc.join()
+            self._recv.close()
+            self._proc = None
+
+
+def _dask_row(fut, task: Mapping[str, Any], alone: Alone) -> dict[str, Any] | None:
+    """A finished future's row; None for a ``KilledWorker``, handed to ``alone`` to rerun."""
+    if fut.status == "finished":
+        return fut.result()
+    try:  # the worker died running it (KilledWorker), or the task was lost or cancelled
+        exc = fut.exception()
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as cancelled:  # noqa: BLE001 - a cancelled future raises CancelledError
+        exc = cancelled
+    if type(exc).__name__ == "KilledWorker":
+        alone.add(task, one_line(exc))
+        return None
+    return {
+        "design_id": task["design_id"],
+        "status": "error",
+        "error": one_line(exc),
+        "error_type": type(exc).__name__,
+        "user_error": 0,
+    }
+
+
 def _dask(tasks: Sequence[Mapping[str, Any]], client) -> Generator[dict[str, Any], None, None]:
+    """Rows as Dask finishes them, and the reruns' (:class:`Alone`) as they end: while a rerun runs, the
+    driver keeps recording Dask's rows (it waits on the rerun ``RERUN_POLL_S`` at a time)."""
     from distributed import as_completed as dask_completed
 
     futures = client.map(run_task, list(tasks), pure=False)
-    ids = {f.key: t["design_id"] for f, t in zip(futures, tasks)}
+    by_key = {f.key: t for f, t in zip(futures, tasks)}
+    done = dask_completed(futures)
+    alone = Alone()
     try:
-        for fut in dask_completed(futures):
-            if fut.status == "finished":
-                yield fut.result()
-            else:  # the worker died running it (KilledWorker), or the task was lost or cancelled
-                try:
-                    exc = fut.exception()
-                except (KeyboardInterrupt, SystemExit):
-                    raise
-                except BaseException as cancelled:  # noqa: BLE001 - a cancelled future raises CancelledError
-                    exc = cancelled
-                msg = one_line(exc)
-                if type(exc).__name__ == "KilledWorker":
-                    msg = f"a worker process died running this design (a crash, e.g. in Gmsh): {msg}"
-                yield {
-                    "design_id": ids[fut.key],
-                    "status": "error",
-                    "error": msg,
-                    "error_type": type(exc).__name__,
-                    "user_error": 0,
-                }
-            fut.release()
+        while True:
+            if done.has_ready() or not (alone.busy or done.is_empty()):
+                fut = next(done)  # blocks only while no rerun runs
+                row = _dask_row(fut, by_key[fut.key], alone)
+                fut.release()
+                if row is not None:
+                    yield row
+            elif alone.busy:
+                alone.wait(RERUN_POLL_S)
+            else:
+                break
+            yield from alone.finished()
     finally:
+        alone.close()
         client.cancel([f for f in futures if not f.done()])
 
 

@@ -4,6 +4,8 @@
 picklable task dict, rebuilds and validates the case, calls the runner and
 returns one flat row. It never raises for a failing design: the exception's
 type and one-line message go into the row, so a failure never stops a sweep.
+:func:`run_pickled` runs it in a fresh process of its own (a Dask design's rerun
+alone, ``cases.sweep.backends.Alone``).
 
 A process-wide lock makes sure one design runs at a time per process, so a
 Dask worker started with several threads still drives a single Gmsh.
@@ -44,6 +46,7 @@ RESERVED = (
     "throughput_kg_per_s",
     "case_json",
     "user_error",
+    "rerun",
 )
 
 _RUN_LOCK = threading.Lock()
@@ -158,3 +161,15 @@ def pin_blas_threads(parent_pid: int | None = None) -> None:
         threading.Thread(
             target=_exit_when_orphaned, args=(parent_pid,), daemon=True, name="flightlife-orphan-watch"
         ).start()
+
+
+def run_pickled(payload: bytes, conn, parent_pid: int) -> None:
+    """A fresh process's one design (a rerun alone, ``cases.sweep.backends.Alone``): the pickled task run and
+    its row sent back on ``conn``. Ctrl-C is the driver's to handle (it ends this process)."""
+    import pickle
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    pin_blas_threads(parent_pid)
+    conn.send(run_task(pickle.loads(payload)))
+    conn.close()

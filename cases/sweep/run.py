@@ -242,9 +242,12 @@ def _record_rows(conn, tasks: list, backend: Backend, client, progress: bool, on
     """Every task's row recorded in the store as it arrives (with the progress bar): (ok, errors)."""
     n_ok = n_err = 0
     bar = _bar(len(tasks), progress)
+    clear = "rerun" in store.columns(conn)  # a design run again (--retry-errors) loses an earlier rerun's note
     try:
         with closing(iter_rows(tasks, backend, client)) as rows:
             for row in rows:
+                if clear:
+                    row.setdefault("rerun", None)
                 store.record(conn, row)
                 if row["status"] == "ok":
                     n_ok += 1
