@@ -163,6 +163,34 @@ def test_a_life_beyond_the_horizon_is_a_lower_bound(lx200):
         horizon * lx200["wear.coefficient"] / _lognormal_k(lx200).ppf(0.95), rel=1e-9)
 
 
+def test_a_design_failing_as_new_has_a_zero_life_at_every_quantile(lx200):
+    """A life of 0 h (a margin below 0 on the new flight) scales to 0 at any rate: its quantile is 0,
+    with no log(0) in the root; where only some geometry samples fail as new, the quantile lies in the
+    mixture of zeros and scaled lives (half of 16 samples at 0 h: the 5 % quantile is 0, the 75 % one is
+    the 50 % quantile of the other half)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lq = life_at_quantile(lx200, {"life_hours": 0.0}, 0.05, keys=("wear.coefficient",))
+    assert lq.life_hours == 0.0
+    case = lx200.with_overrides({"hardfacing.enabled": True})
+    calls = []
+
+    def runner(c):
+        calls.append(c)
+        return {"life_hours": 0.0 if len(calls) % 2 else 1000.0}
+
+    keys = ("wear.coefficient", "wear.hardness_pa")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        low = life_at_quantile(case, {"life_hours": 1000.0}, 0.05, keys=keys, samples=16, runner=runner)
+        calls.clear()
+        high = life_at_quantile(case, {"life_hours": 1000.0}, 0.75, keys=keys, samples=16, runner=runner)
+    assert low.life_hours == 0.0
+    assert high.life_hours == pytest.approx(1000.0 * lx200["wear.coefficient"] / _lognormal_k(lx200).ppf(0.5), rel=1e-6)
+
+
 def test_jam_margin_is_the_stress_commands_smaller_jam_margin(lx200, capsys):
     """The design check's jam margin of the new flight is what ``flightlife stress --scene jam``
     reports for the same case: the smaller of its two margins (under the lump, at the weld)."""

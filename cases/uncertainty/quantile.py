@@ -82,12 +82,17 @@ def _quantile(case: Case, exact, e: float, a: np.ndarray, q: float) -> float:
         return float(np.quantile(a, q))
     from wear.roots import bracketed_root
 
+    # a life of 0 h (a design failing as new) stays 0 whatever the rate: it lies below every x
+    zero = float(np.mean(a <= 0.0))
+    if zero >= q:
+        return 0.0
+    a, n = a[a > 0.0], a.size
     v0 = case[exact.key]
 
     def cdf(log_x: float) -> float:
         v = v0 * np.exp(-(log_x - np.log(a)) / e)
         p = exact.cdf(v)
-        return float(np.mean(1.0 - p if e > 0 else p)) - q
+        return (zero * n + float(np.sum(1.0 - p if e > 0 else p))) / n - q
 
     g = (exact.ppf(np.array([1e-12, 1.0 - 1e-12])) / v0) ** -e
     lo, hi = np.log(a.min() * g.min()), np.log(a.max() * g.max())
