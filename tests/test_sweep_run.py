@@ -240,6 +240,35 @@ def test_a_design_that_kills_its_dask_worker_is_recorded_and_the_sweep_goes_on(t
     assert again.loc[good["design_id"], "rerun"].equals(good.set_index("design_id")["rerun"])
 
 
+def test_a_rerun_alone_reports_its_crash_and_is_ended_when_the_sweep_stops(tmp_path, monkeypatch):
+    from cases.sweep.backends import RERUN, Alone
+
+    monkeypatch.setenv("FLIGHTLIFE_TEST_CRASH", "1")
+    sw = load_sweep(sweep_file(tmp_path, '"flight.pitch_m" = [0.35, 0.15]\n'))
+    crash, good = ({"design_id": d.design_id, "case": d.case.to_dict(), "source": d.case.source,
+                    "runner": RUNNER} for d in sw.designs)
+    alone = Alone()
+    alone.add(crash, "KilledWorker text")
+    alone.add(good, "KilledWorker text")  # waits for the first: one rerun at a time
+    rows = []
+    end = time.monotonic() + 60
+    while alone.busy and time.monotonic() < end:
+        alone.wait(0.1)
+        rows += list(alone.finished())
+    assert [r["design_id"] for r in rows] == [crash["design_id"], good["design_id"]]
+    assert rows[0]["error"].endswith("and so did its rerun alone in a fresh process (exit code 3): KilledWorker text")
+    assert (rows[1]["status"], rows[1]["rerun"]) == ("ok", f"{RERUN}: ok")
+    assert rows[1]["life_hours"] == pytest.approx(expected_life_hours(280.0, 0.15, 0.008, False), rel=1e-15)
+    # a sweep stopped (Ctrl-C) while a rerun runs ends that process at once; its design yields no row
+    monkeypatch.setenv("FLIGHTLIFE_TEST_DELAY_S", "60")
+    alone.add(good, "KilledWorker text")
+    proc = alone._proc
+    t0 = time.monotonic()
+    alone.close()
+    assert not proc.is_alive() and proc.exitcode == -signal.SIGKILL and time.monotonic() - t0 < 5
+    assert not alone.busy and list(alone.finished()) == []
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
