@@ -3,7 +3,7 @@
 # moves one (the brief: "regenerate every committed figure and table and state the before and
 # after"). Run from the repository root after `pip install -e .`; about 10 minutes on 2 cores
 # (the full model-ladder study is most of it). Writes:
-#   docs/img/lx200_{thickness,margins,flight_3d}.png    the main job (flightlife life cases/lx200.toml)
+#   docs/img/lx200_{thickness,margins,margins_jam,flight_3d}.png  the main job (flightlife life cases/lx200.toml)
 #   out/regen/README-main-job.txt                        the README's first paragraph: the main job's time
 #                                                        as a multiple of the import floor and its solves
 #   docs/img/design_check_{life_map,pareto}.png          cases/sweep_design_check.toml
@@ -27,6 +27,7 @@ mkdir -p "$work/newcomer"
     > "$work/README-default-life.txt"
 cp "$work/newcomer/out/lx200/thickness.png" docs/img/lx200_thickness.png
 cp "$work/newcomer/out/lx200/margins.png" docs/img/lx200_margins.png
+cp "$work/newcomer/out/lx200/margins_jam.png" docs/img/lx200_margins_jam.png
 cp "$work/newcomer/out/lx200/flight_3d.png" docs/img/lx200_flight_3d.png
 echo "== the main job's time against the import floor and its solves (the README's first paragraph)" >&2
 python bench/bench_main_job.py --rounds 5 --readme > "$work/main-job.jsonl"
