@@ -307,29 +307,11 @@ def _balanced_traction(m: BulkMotion, bulk: Bulk, g: float) -> tuple[np.ndarray,
 
 def traction_from_motion(m: BulkMotion, bulk: Bulk, g: float = G) -> Traction:
     """Pressure and shear on the carrying face for a given bulk motion."""
-    r, a, k, vb = m.r_m, m.helix_angle_rad, m.fill_height_m, m.bulk_speed_m_per_s
+    a, k, vb = m.helix_angle_rad, m.fill_height_m, m.bulk_speed_m_per_s
     if m.pressure_model == "balance":
         p, tau = _balanced_traction(m, bulk, g)
-        return Traction(
-            pressure_pa=p,
-            shear_pa=tau,
-            sliding_speed_m_per_s=m.sliding_speed_m_per_s,
-            regime=m.regime,
-            fill_height_m=k,
-            helix_angle_rad=a,
-            bulk_speed_m_per_s=vb,
-            archard_speed_m_per_s=m.archard_speed_m_per_s,
-        )
-    ca, sa = np.cos(a), np.sin(a)
-    cent = vb * vb / r  # centripetal acceleration of the bulk, m/s^2
-    p = bulk.density_kg_per_m3 * k * (g * ca + bulk.internal_friction * cent * sa)
-    mu_p = bulk.flight_friction
-    ratio = (bulk.shell_friction * cent * ca - g * sa) / (g * ca + bulk.shell_friction * cent * sa)
-    ratio = np.clip(ratio, -mu_p, mu_p)
-    if m.fluctuation_speed_m_per_s > 0.0:  # mean friction of the fluctuating slip (wear.fluctuation)
-        mu_p = mu_p * mean_friction_fraction(m.sliding_speed_m_per_s, m.fluctuation_speed_m_per_s)
-    tau = np.where(m.regime == SLIDING, mu_p * p, ratio * p)
-    tau = np.where(m.regime == EMPTY, 0.0, tau)
+    else:
+        p, tau = _eq9_traction(m, bulk, g)
     return Traction(
         pressure_pa=p,
         shear_pa=tau,
@@ -340,6 +322,22 @@ def traction_from_motion(m: BulkMotion, bulk: Bulk, g: float = G) -> Traction:
         bulk_speed_m_per_s=vb,
         archard_speed_m_per_s=m.archard_speed_m_per_s,
     )
+
+
+def _eq9_traction(m: BulkMotion, bulk: Bulk, g: float) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 9's pressure and the shear of the sliding or sticking bulk (the paper's model)."""
+    r, a, k, vb = m.r_m, m.helix_angle_rad, m.fill_height_m, m.bulk_speed_m_per_s
+    ca, sa = np.cos(a), np.sin(a)
+    cent = vb * vb / r  # centripetal acceleration of the bulk, m/s^2
+    p = bulk.density_kg_per_m3 * k * (g * ca + bulk.internal_friction * cent * sa)
+    mu_p = bulk.flight_friction
+    ratio = (bulk.shell_friction * cent * ca - g * sa) / (g * ca + bulk.shell_friction * cent * sa)
+    ratio = np.clip(ratio, -mu_p, mu_p)
+    if m.fluctuation_speed_m_per_s > 0.0:  # mean friction of the fluctuating slip (wear.fluctuation)
+        mu_p = mu_p * mean_friction_fraction(m.sliding_speed_m_per_s, m.fluctuation_speed_m_per_s)
+    tau = np.where(m.regime == SLIDING, mu_p * p, ratio * p)
+    tau = np.where(m.regime == EMPTY, 0.0, tau)
+    return p, tau
 
 
 def carrying_face_traction(
