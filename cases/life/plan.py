@@ -144,7 +144,8 @@ class Plan:
                 )
                 if not ok
             ]
-            out.append(f"  calendar dates: not given ({' and '.join(missing)} give them)")
+            verb = "gives" if len(missing) == 1 else "give"
+            out.append(f"  calendar dates: not given ({' and '.join(missing)} {verb} them)")
         out += [f"  note: {n}" for n in self.notes]
         return out
 
