@@ -6,7 +6,9 @@ order (the painter's algorithm: the flight's faces are small and do not cross, s
 everywhere), each face coloured by the mean of its nodes' values and shaded by its angle to the view
 (a light at the eye). The shaft is drawn as a grey cylinder of small faces sorted with the flight's; the
 flight's faces on the shaft (the weld face, inside it) are left out. Drawn once by Agg with matplotlib,
-which the other plots load anyway: no VTK start-up (docs/benchmarks.md).
+which the other plots load anyway. Hand-written rather than pyvista (the brief's library for rendering)
+because pyvista/VTK's start-up and off-screen render measured 0.9-1.8 s of the main job's 2-4 s
+(issue 24 item 4; docs/benchmarks.md, the main job with every output).
 """
 
 from __future__ import annotations

@@ -112,7 +112,11 @@ def _data_array(name: str, a: np.ndarray) -> str:
 
 
 def write_vtu(path: Path, m: ViewMesh) -> None:
-    """``m`` as a VTK XML unstructured grid (``.vtu``, what ParaView and meshio read), no meshio import."""
+    """``m`` as a VTK XML unstructured grid (``.vtu``, what ParaView and meshio read), no meshio import.
+
+    Written here rather than with meshio (the brief's library for mesh I/O) because meshio's import and
+    its compression measured 0.2-0.5 s of the main job (issue 24 item 4; docs/benchmarks.md); the files
+    are read back with meshio in tests/test_life.py and tests/test_user_outputs.py)."""
     n, k = m.cells.shape
     pd = "".join(_data_array(name, np.asarray(v, dtype="<f8")) for name, v in m.point_data.items())
     cd = "".join(_data_array(name, np.asarray(v, dtype="<i4")) for name, v in m.cell_data.items())
